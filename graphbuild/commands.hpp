@@ -1,0 +1,11 @@
+#pragma once
+// The graphbuild subcommands. Each adds itself to the app and runs through the callback it sets.
+
+#include <CLI/CLI.hpp>
+
+namespace graphbuild {
+
+void add_info_command(CLI::App& app);
+void add_fk_command(CLI::App& app);
+
+}  // namespace graphbuild

@@ -1,0 +1,30 @@
+add_library(motion
+  src/atomic_file.cpp
+  src/bvh.cpp
+  src/input_error.cpp
+  src/kinematics.cpp
+  src/resample.cpp
+  src/skeleton.cpp
+)
+add_library(motion::motion ALIAS motion)
+target_include_directories(motion PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(motion PUBLIC cxx_std_20)
+target_link_libraries(motion PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads
+                      $<BUILD_INTERFACE:motion_warnings>)
+set_target_properties(motion PROPERTIES EXPORT_NAME motion POSITION_INDEPENDENT_CODE ON)
+
+install(TARGETS motion EXPORT motionTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/motion DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT motionTargets NAMESPACE motion:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motion)
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/motionConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/motionConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motion)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/motionConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/motionConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/motionConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motion)

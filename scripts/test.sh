@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Builds and runs all tests. With --sanitize: the same under AddressSanitizer and UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=build-tests
+config=(-DCMAKE_BUILD_TYPE=Release)
+if [ "${1:-}" = "--sanitize" ]; then
+    build=build-sanitize
+    config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTION_SANITIZE=ON)
+fi
+cmake -S . -B "$build" "${config[@]}" -DMOTION_BUILD_TESTS=ON >/dev/null
+cmake --build "$build" -j "$(nproc)"
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)"

@@ -1,0 +1,35 @@
+find_package(Catch2 2.13 REQUIRED)
+
+# Real motion capture stays outside the tree; tests read it from ../shared/data.
+set(MOTION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The shared BVH data")
+
+add_library(test_main STATIC test_main.cpp)
+target_link_libraries(test_main PUBLIC Catch2::Catch2)
+
+add_executable(unit_tests
+  bvh_test.cpp
+  bvh_errors_test.cpp
+  kinematics_test.cpp
+  resample_test.cpp
+  walkgen_test.cpp
+)
+target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen motion_warnings)
+target_compile_definitions(unit_tests PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}"
+                           MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+
+include(Catch)
+catch_discover_tests(unit_tests)
+
+add_subdirectory(cli)
+
+# A separate CMake project that finds the installed package and links motion::motion.
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+
+if(MOTION_FUZZ)
+  add_executable(fuzz_bvh fuzz/fuzz_bvh.cpp)
+  target_compile_options(fuzz_bvh PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_bvh PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_bvh PRIVATE motion::motion)
+endif()
