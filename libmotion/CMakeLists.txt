@@ -1,9 +1,13 @@
 add_library(motion
+  src/alignment.cpp
   src/atomic_file.cpp
   src/bvh.cpp
+  src/features.cpp
   src/input_error.cpp
   src/kinematics.cpp
+  src/metric.cpp
   src/resample.cpp
+  src/scoring.cpp
   src/skeleton.cpp
 )
 add_library(motion::motion ALIAS motion)

@@ -10,7 +10,9 @@ add_executable(unit_tests
   bvh_test.cpp
   bvh_errors_test.cpp
   kinematics_test.cpp
+  metric_test.cpp
   resample_test.cpp
+  scoring_test.cpp
   walkgen_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen motion_warnings)

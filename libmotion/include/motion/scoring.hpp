@@ -1,0 +1,46 @@
+#pragma once
+// Scoring every frame pair of two clips with the frame metric, tile by tile, on all cores.
+
+#include <Eigen/Core>
+#include <functional>
+#include <motion/features.hpp>
+#include <span>
+
+namespace motion {
+
+/// A block of frame pairs: rows are frames of A, columns frames of B, scores row-major.
+struct score_tile {
+    int row_begin = 0, row_end = 0;
+    int col_begin = 0, col_end = 0;
+    std::span<const float> scores;
+
+    int rows() const { return row_end - row_begin; }
+    int cols() const { return col_end - col_begin; }
+    /// The score of frame pair (i, j), in A's and B's frame numbers.
+    float at(int i, int j) const { return scores[static_cast<std::size_t>(i - row_begin) * cols() + (j - col_begin)]; }
+};
+
+struct scoring_options {
+    int tile_size = 64;  ///< frames per tile side
+    int threads = 0;     ///< 0: all cores
+};
+
+/// Called once per tile, in no fixed order, one call at a time (calls are serialized, so the
+/// visitor needs no locking). The tile's scores live only during the call.
+using tile_visitor = std::function<void(const score_tile&)>;
+
+/// Scores every frame of `a` against every frame of `b`. Both must come from make_features with
+/// the same metric and skeleton; when the metric's fps is null they must share a frame rate.
+/// A tile's scores depend only on the features and the tile's ranges, so results are the same
+/// bytes for any thread count (a different tile size may change the last bits of a float).
+/// Throws input_error for clips that cannot be compared.
+void score_tiles(const frame_features& a, const frame_features& b, const scoring_options& options,
+                 const tile_visitor& visit);
+
+/// All scores as an a.frames x b.frames matrix (row i: frame i of A).
+Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b, const scoring_options& options = {});
+
+/// Checks that two clips' features can be scored against each other; throws input_error if not.
+void check_comparable(const frame_features& a, const frame_features& b);
+
+}  // namespace motion

@@ -1,0 +1,37 @@
+#include <motion/alignment.hpp>
+
+#include "floor_fit.hpp"
+
+namespace motion {
+
+floor_alignment align_frames(const frame_features& a, const frame_features& b, int i, int j) {
+    const auto window = detail::window_around(i, j, a.window_half, a.frames, b.frames);
+    detail::floor_sums s;
+    for (int t = window.lo; t <= window.hi; ++t) {
+        for (int p = 0; p < static_cast<int>(a.cloud_points.size()); ++p) {
+            const double w = a.cloud_weights[p];
+            const double x = a.cloud_x(i + t, p), z = a.cloud_z(i + t, p);
+            const double xb = b.cloud_x(j + t, p), zb = b.cloud_z(j + t, p);
+            s.w += w;
+            s.x += w * x;
+            s.z += w * z;
+            s.xb += w * xb;
+            s.zb += w * zb;
+            s.dot += w * (x * xb + z * zb);
+            s.cross += w * (x * zb - xb * z);
+        }
+    }
+    const detail::floor_fit fit = detail::solve_floor_fit(s);
+    // Back from centred length units to file units: p_A = R (scale p_B) + t, where B's centre
+    // turns with it and scale = unit_A / unit_B (1 for one skeleton).
+    const double scale = a.unit / b.unit;
+    const Eigen::Vector2d turned_centre(fit.cos * b.centre.x() + fit.sin * b.centre.y(),
+                                        -fit.sin * b.centre.x() + fit.cos * b.centre.y());
+    floor_alignment out;
+    out.theta = std::atan2(fit.sin, fit.cos);
+    out.x0 = a.unit * fit.x0 + a.centre.x() - scale * turned_centre.x();
+    out.z0 = a.unit * fit.z0 + a.centre.y() - scale * turned_centre.y();
+    return out;
+}
+
+}  // namespace motion
