@@ -5,6 +5,7 @@ option(MOTION_BUILD_TESTS "Build the unit, CLI and benchmark programs" ON)
 option(MOTION_BUILD_EXAMPLES "Build the example programs (the demo data generator)" ON)
 option(MOTION_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(MOTION_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(MOTION_NATIVE "Optimize for this machine's processor (-march=native); OFF for portable binaries" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +25,11 @@ if(MOTION_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(MOTION_NATIVE)
+  # The scoring kernels are vectorized with Eigen; AVX2/AVX-512 roughly double their speed.
+  add_compile_options(-march=native)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
@@ -34,6 +40,10 @@ target_compile_options(motion_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                        -Wno-sign-conversion
                        # GCC 12 warns falsely on "literal" + std::string (GCC bug 105329).
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(MOTION_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12's AVX-512 intrinsics headers trip -Wmaybe-uninitialized (GCC bug 105593).
+  target_compile_options(motion_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 include(GNUInstallDirs)
 add_subdirectory(libmotion)

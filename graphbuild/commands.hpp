@@ -7,5 +7,6 @@ namespace graphbuild {
 
 void add_info_command(CLI::App& app);
 void add_fk_command(CLI::App& app);
+void add_matrix_command(CLI::App& app);
 
 }  // namespace graphbuild

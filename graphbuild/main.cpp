@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     graphbuild::add_info_command(app);
     graphbuild::add_fk_command(app);
+    graphbuild::add_matrix_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@ add_library(motion
   src/input_error.cpp
   src/kinematics.cpp
   src/metric.cpp
+  src/minima.cpp
   src/resample.cpp
   src/scoring.cpp
   src/skeleton.cpp

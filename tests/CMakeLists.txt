@@ -35,3 +35,8 @@ if(MOTION_FUZZ)
   target_link_options(fuzz_bvh PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_bvh PRIVATE motion::motion)
 endif()
+
+# Benchmarks: built with the tests, run by hand (figures in docs/performance.md), never by ctest.
+add_executable(bench_scoring bench/bench_scoring.cpp)
+target_link_libraries(bench_scoring PRIVATE motion::motion motion_warnings)
+target_compile_definitions(bench_scoring PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}")

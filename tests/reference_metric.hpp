@@ -17,6 +17,7 @@ struct prepared_clip {
     std::vector<Eigen::Vector3d> velocities;
     int pelvis = 0;
     double unit = 1;
+    std::vector<double> angle_weights, position_weights, velocity_weights;
 };
 
 inline prepared_clip prepare(const motion::clip& c, const motion::metric& m) {
@@ -26,6 +27,9 @@ inline prepared_clip prepare(const motion::clip& c, const motion::metric& m) {
     p.velocities = motion::velocities(p.world);
     p.pelvis = motion::find_pelvis(p.clip);
     p.unit = m.length_unit.value_or(motion::auto_length_unit(p.clip.skeleton, p.pelvis));
+    p.angle_weights = motion::point_weights(m, motion::term_kind::angles, p.clip.skeleton, p.pelvis);
+    p.position_weights = motion::point_weights(m, motion::term_kind::positions, p.clip.skeleton, p.pelvis);
+    p.velocity_weights = motion::point_weights(m, motion::term_kind::velocities, p.clip.skeleton, p.pelvis);
     return p;
 }
 
@@ -34,7 +38,7 @@ inline Eigen::Matrix3d yaw(double theta) { return Eigen::AngleAxisd(theta, Eigen
 /// Kovar's closed form for pair (i, j), on positions divided by each clip's unit. Returns theta
 /// and the translation in those length units.
 inline motion::floor_alignment align(const prepared_clip& a, const prepared_clip& b, const motion::metric& m, int i, int j) {
-    std::vector<double> w = motion::point_weights(m, motion::term_kind::positions, a.clip.skeleton, a.pelvis);
+    std::vector<double> w = a.position_weights;
     bool all_zero = true;
     for (const double x : w) all_zero = all_zero && x == 0;
     if (all_zero)
@@ -72,9 +76,9 @@ inline double score(const prepared_clip& a, const prepared_clip& b, const motion
     const Eigen::Matrix3d r = yaw(t.theta);
     const Eigen::Vector3d shift(t.x0, 0, t.z0);
     const auto& s = a.clip.skeleton;
-    const auto wa = motion::point_weights(m, motion::term_kind::angles, s, a.pelvis);
-    const auto wp = motion::point_weights(m, motion::term_kind::positions, s, a.pelvis);
-    const auto wv = motion::point_weights(m, motion::term_kind::velocities, s, a.pelvis);
+    const auto& wa = a.angle_weights;
+    const auto& wp = a.position_weights;
+    const auto& wv = a.velocity_weights;
     const auto& fa = m.measure_of(motion::term_kind::angles);
     const auto& fp = m.measure_of(motion::term_kind::positions);
     const auto& fv = m.measure_of(motion::term_kind::velocities);

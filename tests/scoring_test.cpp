@@ -190,12 +190,14 @@ TEST_CASE("scores are the same bytes for any thread count, and each tile is visi
         CHECK(std::memcmp(one.data(), many.data(), sizeof(float) * one.size()) == 0);
     }
     Eigen::MatrixXi visits = Eigen::MatrixXi::Zero(a.frames, b.frames);
-    motion::score_tiles(a, b, {.tile_size = 50, .threads = 2}, [&](const motion::score_tile& tile) {
+    motion::score_tiles(a, b, {.tile_size = 50, .threads = 2, .halo = 3}, [&](const motion::score_tile& tile) {
+        CHECK(tile.row_begin == std::max(0, tile.core_row_begin - 3));
+        CHECK(tile.col_end == std::min(b.frames, tile.core_col_end + 3));
+        for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
+            for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) ++visits(i, j);
         for (int i = tile.row_begin; i < tile.row_end; ++i)
-            for (int j = tile.col_begin; j < tile.col_end; ++j) {
-                ++visits(i, j);
+            for (int j = tile.col_begin; j < tile.col_end; ++j)
                 CHECK(tile.at(i, j) == Approx(one(i, j)).epsilon(1e-5).margin(1e-6));
-            }
     });
     CHECK(visits.minCoeff() == 1);
     CHECK(visits.maxCoeff() == 1);

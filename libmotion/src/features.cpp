@@ -1,16 +1,12 @@
+#include <array>
 #include <motion/features.hpp>
 #include <motion/input_error.hpp>
 #include <motion/kinematics.hpp>
 #include <motion/resample.hpp>
+#include <optional>
 
 namespace motion {
 namespace {
-
-/// Rate at which the metric scores this clip, resampling it when it differs from the clip's.
-clip at_scoring_rate(const clip& c, const metric& m) {
-    if (!m.fps || std::abs(*m.fps * c.frame_time - 1.0) < 1e-6) return c;
-    return resample(c, *m.fps);
-}
 
 std::vector<int> nonzero(const std::vector<double>& weights) {
     std::vector<int> points;
@@ -19,32 +15,48 @@ std::vector<int> nonzero(const std::vector<double>& weights) {
     return points;
 }
 
-/// Fills a term's point list, weights and float tracks from per-frame vectors of every point.
-void fill_points(weighted_points& out, const std::vector<double>& weights, double coefficient,
-                 const std::vector<Eigen::Vector3d>& values, int frames, int points, const Eigen::Vector3d& shift,
-                 double unit) {
+/// Sets up a term's point list and weights (coefficient folded in) and sizes its tracks.
+void prepare_points(weighted_points& out, const std::vector<double>& weights, double coefficient, int frames) {
     out.points = coefficient > 0 ? nonzero(weights) : std::vector<int>{};
     const int n = static_cast<int>(out.points.size());
     out.weights.resize(n);
-    out.x.resize(n, frames);
-    out.y.resize(n, frames);
-    out.z.resize(n, frames);
-    for (int p = 0; p < n; ++p) {
-        const int k = out.points[p];
-        out.weights[p] = static_cast<float>(coefficient * weights[k]);
-        for (int f = 0; f < frames; ++f) {
-            const Eigen::Vector3d v = (values[static_cast<std::size_t>(f) * points + k] - shift) / unit;
-            out.x(p, f) = static_cast<float>(v.x());
-            out.y(p, f) = static_cast<float>(v.y());
-            out.z(p, f) = static_cast<float>(v.z());
-        }
+    for (int p = 0; p < n; ++p) out.weights[p] = static_cast<float>(coefficient * weights[out.points[p]]);
+    for (auto* track : {&out.x, &out.y, &out.z}) track->setZero(n, frames + track_padding);
+}
+
+void store(weighted_points& out, int frame, std::span<const Eigen::Vector3d> values, const Eigen::Vector3d& shift, double unit) {
+    for (std::size_t p = 0; p < out.points.size(); ++p) {
+        const Eigen::Vector3d v = (values[out.points[p]] - shift) / unit;
+        const auto row = static_cast<Eigen::Index>(p);
+        out.x(row, frame) = static_cast<float>(v.x());
+        out.y(row, frame) = static_cast<float>(v.y());
+        out.z(row, frame) = static_cast<float>(v.z());
     }
+}
+
+void store(track_matrix& w, track_matrix& x, track_matrix& y, track_matrix& z, Eigen::Index row, int frame,
+           const Eigen::Quaterniond& q) {
+    w(row, frame) = static_cast<float>(q.w());
+    x(row, frame) = static_cast<float>(q.x());
+    y(row, frame) = static_cast<float>(q.y());
+    z(row, frame) = static_cast<float>(q.z());
+}
+
+/// The pelvis' world position at one frame, from the chain above it alone.
+Eigen::Vector3d pelvis_position(const clip& c, int frame, int pelvis) {
+    Eigen::Vector3d position = c.translations_at(frame)[pelvis];
+    for (int k = c.skeleton.points[pelvis].parent; k >= 0; k = c.skeleton.points[k].parent)
+        position = c.translations_at(frame)[k] + c.rotations_at(frame)[k] * position;
+    return position;
 }
 
 }  // namespace
 
 frame_features make_features(const clip& original, const metric& m) {
-    const clip c = at_scoring_rate(original, m);
+    std::optional<clip> resampled;
+    if (m.fps && std::abs(*m.fps * original.frame_time - 1.0) > 1e-6) resampled = resample(original, *m.fps);
+    const clip& c = resampled ? *resampled : original;
+
     frame_features out;
     out.name = c.name;
     out.scoring_metric = m;
@@ -54,12 +66,8 @@ frame_features make_features(const clip& original, const metric& m) {
     out.window_half = m.window_half(c.fps());
     out.pelvis = find_pelvis(c);
     out.unit = m.length_unit.value_or(auto_length_unit(c.skeleton, out.pelvis));
-
-    const world_motion world = forward_kinematics(c);
-    const int points = c.points();
-    for (int f = 0; f < c.frames; ++f) out.centre += world.positions_at(f)[out.pelvis]({0, 2});
+    for (int f = 0; f < c.frames; ++f) out.centre += pelvis_position(c, f, out.pelvis)({0, 2});
     out.centre /= c.frames;
-    const Eigen::Vector3d shift(out.centre.x(), 0, out.centre.y());
 
     const auto angle_weights = point_weights(m, term_kind::angles, c.skeleton, out.pelvis);
     const auto position_weights = point_weights(m, term_kind::positions, c.skeleton, out.pelvis);
@@ -68,58 +76,69 @@ frame_features make_features(const clip& original, const metric& m) {
     // The cloud is weighted like the positions term, or uniformly where that gives no weight.
     std::vector<double> cloud_weights = position_weights;
     if (nonzero(cloud_weights).empty())
-        for (int k = 0; k < points; ++k) cloud_weights[k] = c.skeleton.is_at_or_below(k, out.pelvis) ? 1.0 : 0.0;
+        for (int k = 0; k < c.points(); ++k) cloud_weights[k] = c.skeleton.is_at_or_below(k, out.pelvis) ? 1.0 : 0.0;
     out.cloud_points = nonzero(cloud_weights);
-    const int cloud = static_cast<int>(out.cloud_points.size());
+    const auto cloud = static_cast<Eigen::Index>(out.cloud_points.size());
     out.cloud_weights.resize(cloud);
+    for (Eigen::Index p = 0; p < cloud; ++p) out.cloud_weights[p] = cloud_weights[out.cloud_points[p]];
     out.cloud_x.resize(c.frames, cloud);
     out.cloud_z.resize(c.frames, cloud);
-    for (int p = 0; p < cloud; ++p) {
-        const int k = out.cloud_points[p];
-        out.cloud_weights[p] = cloud_weights[k];
-        for (int f = 0; f < c.frames; ++f) {
-            const Eigen::Vector3d& position = world.positions_at(f)[k];
-            out.cloud_x(f, p) = (position.x() - shift.x()) / out.unit;
-            out.cloud_z(f, p) = (position.z() - shift.z()) / out.unit;
-        }
+
+    prepare_points(out.positions, position_weights, m.positions.coefficient, c.frames);
+    prepare_points(out.velocities, velocity_weights, m.velocities.coefficient, c.frames);
+
+    // The pelvis is compared by its world rotation (turned by the alignment), the rest locally.
+    const bool angles_on = m.angles.coefficient > 0;
+    out.pelvis_weight = angles_on ? static_cast<float>(m.angles.coefficient * angle_weights[out.pelvis]) : 0.0f;
+    out.pelvis_rotation.setZero(4, c.frames + track_padding);
+    auto& rotations = out.local_rotations;
+    for (const int k : angles_on ? nonzero(angle_weights) : std::vector<int>{}) {
+        if (k == out.pelvis) continue;
+        rotations.joints.push_back(k);
+        rotations.weights.push_back(static_cast<float>(m.angles.coefficient * angle_weights[k]));
     }
+    const auto joints = static_cast<Eigen::Index>(rotations.joints.size());
+    for (auto* track : {&rotations.w, &rotations.x, &rotations.y, &rotations.z})
+        track->setZero(joints, c.frames + track_padding);
+
+    // Forward kinematics streams through the frames, keeping three for the central differences,
+    // so memory grows with the clip only by what the features themselves hold.
+    std::array<std::vector<Eigen::Vector3d>, 3> positions;
+    for (auto& p : positions) p.resize(c.points());
+    std::vector<Eigen::Quaterniond> world_rotations(c.points());
+    std::vector<Eigen::Vector3d> velocity(c.points(), Eigen::Vector3d::Zero());
+    const auto at = [&](int f) -> const std::vector<Eigen::Vector3d>& { return positions[f % 3]; };
+    const auto store_velocity = [&](int f) {  // needs frames f - 1 (or f) to f + 1 (or f)
+        const int before = std::max(f - 1, 0), after = std::min(f + 1, c.frames - 1);
+        if (after > before)
+            for (int k = 0; k < c.points(); ++k) velocity[k] = (at(after)[k] - at(before)[k]) / ((after - before) * c.frame_time);
+        store(out.velocities, f, velocity, Eigen::Vector3d::Zero(), out.unit);
+    };
+    const Eigen::Vector3d shift(out.centre.x(), 0, out.centre.y());
+    for (int f = 0; f < c.frames; ++f) {
+        auto& p = positions[f % 3];
+        forward_kinematics(c, f, p, world_rotations);
+        for (Eigen::Index q = 0; q < cloud; ++q) {
+            const Eigen::Vector3d& v = p[out.cloud_points[q]];
+            out.cloud_x(f, q) = (v.x() - shift.x()) / out.unit;
+            out.cloud_z(f, q) = (v.z() - shift.z()) / out.unit;
+        }
+        store(out.positions, f, p, shift, out.unit);
+        const Eigen::Quaterniond pelvis = world_rotations[out.pelvis].normalized();
+        out.pelvis_rotation.col(f) << static_cast<float>(pelvis.w()), static_cast<float>(pelvis.x()),
+            static_cast<float>(pelvis.y()), static_cast<float>(pelvis.z());
+        for (Eigen::Index q = 0; q < joints; ++q)
+            store(rotations.w, rotations.x, rotations.y, rotations.z, q, f,
+                  c.rotations_at(f)[rotations.joints[q]].normalized());
+        if (f >= 1) store_velocity(f - 1);
+    }
+    store_velocity(c.frames - 1);
+
     out.prefix_wx.setZero(c.frames + 1);
     out.prefix_wz.setZero(c.frames + 1);
     for (int f = 0; f < c.frames; ++f) {
         out.prefix_wx[f + 1] = out.prefix_wx[f] + out.cloud_x.row(f).dot(out.cloud_weights);
         out.prefix_wz[f + 1] = out.prefix_wz[f] + out.cloud_z.row(f).dot(out.cloud_weights);
-    }
-
-    fill_points(out.positions, position_weights, m.positions.coefficient, world.positions, c.frames, points, shift,
-                out.unit);
-    fill_points(out.velocities, velocity_weights, m.velocities.coefficient, velocities(world), c.frames, points,
-                Eigen::Vector3d::Zero(), out.unit);
-
-    // The pelvis is compared by its world rotation (turned by the alignment), the rest locally.
-    const bool angles_on = m.angles.coefficient > 0;
-    out.pelvis_weight = angles_on ? static_cast<float>(m.angles.coefficient * angle_weights[out.pelvis]) : 0.0f;
-    out.pelvis_rotation.resize(4, c.frames);
-    for (int f = 0; f < c.frames; ++f) {
-        const Eigen::Quaterniond& q = world.rotations_at(f)[out.pelvis];
-        out.pelvis_rotation.col(f) << static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
-            static_cast<float>(q.z());
-    }
-    auto& rotations = out.local_rotations;
-    for (const int k : angles_on ? nonzero(angle_weights) : std::vector<int>{})
-        if (k != out.pelvis) rotations.joints.push_back(k);
-    const int joints = static_cast<int>(rotations.joints.size());
-    rotations.weights.resize(joints);
-    for (auto* track : {&rotations.w, &rotations.x, &rotations.y, &rotations.z}) track->resize(joints, c.frames);
-    for (int p = 0; p < joints; ++p) {
-        const int k = rotations.joints[p];
-        rotations.weights[p] = static_cast<float>(m.angles.coefficient * angle_weights[k]);
-        for (int f = 0; f < c.frames; ++f) {
-            const Eigen::Quaterniond q = c.rotations_at(f)[k].normalized();
-            rotations.w(p, f) = static_cast<float>(q.w());
-            rotations.x(p, f) = static_cast<float>(q.x());
-            rotations.y(p, f) = static_cast<float>(q.y());
-            rotations.z(p, f) = static_cast<float>(q.z());
-        }
     }
     return out;
 }

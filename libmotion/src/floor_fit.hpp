@@ -37,7 +37,7 @@ inline floor_fit solve_floor_fit(const floor_sums& s) {
     const double numerator = s.cross - (s.x * s.zb - s.xb * s.z) / s.w;
     const double denominator = s.dot - (s.x * s.xb + s.z * s.zb) / s.w;
     // cos and sin of atan2(numerator, denominator), without the trigonometry.
-    const double r = std::hypot(numerator, denominator);
+    const double r = std::sqrt(numerator * numerator + denominator * denominator);  // hypot is slow here
     if (r > 0) {
         fit.cos = denominator / r;
         fit.sin = numerator / r;

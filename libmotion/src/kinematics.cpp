@@ -3,6 +3,22 @@
 
 namespace motion {
 
+void forward_kinematics(const clip& c, int frame, std::span<Eigen::Vector3d> positions,
+                        std::span<Eigen::Quaterniond> rotations) {
+    const auto local_rotations = c.rotations_at(frame);
+    const auto local_translations = c.translations_at(frame);
+    for (int k = 0; k < c.points(); ++k) {
+        const int parent = c.skeleton.points[k].parent;
+        if (parent < 0) {
+            positions[k] = local_translations[k];
+            rotations[k] = local_rotations[k];
+        } else {
+            positions[k] = positions[parent] + rotations[parent] * local_translations[k];
+            rotations[k] = rotations[parent] * local_rotations[k];
+        }
+    }
+}
+
 world_motion forward_kinematics(const clip& c) {
     world_motion m;
     m.frames = c.frames;
@@ -11,20 +27,8 @@ world_motion forward_kinematics(const clip& c) {
     m.positions.resize(static_cast<std::size_t>(m.frames) * m.points);
     m.rotations.resize(static_cast<std::size_t>(m.frames) * m.points);
     for (int f = 0; f < c.frames; ++f) {
-        const auto local_rotations = c.rotations_at(f);
-        const auto local_translations = c.translations_at(f);
-        Eigen::Vector3d* positions = m.positions.data() + static_cast<std::size_t>(f) * m.points;
-        Eigen::Quaterniond* rotations = m.rotations.data() + static_cast<std::size_t>(f) * m.points;
-        for (int k = 0; k < m.points; ++k) {
-            const int parent = c.skeleton.points[k].parent;
-            if (parent < 0) {
-                positions[k] = local_translations[k];
-                rotations[k] = local_rotations[k];
-            } else {
-                positions[k] = positions[parent] + rotations[parent] * local_translations[k];
-                rotations[k] = rotations[parent] * local_rotations[k];
-            }
-        }
+        const std::size_t at = static_cast<std::size_t>(f) * m.points;
+        forward_kinematics(c, f, std::span(m.positions).subspan(at, m.points), std::span(m.rotations).subspan(at, m.points));
     }
     return m;
 }

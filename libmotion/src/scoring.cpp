@@ -10,21 +10,30 @@
 namespace motion {
 namespace {
 
-using array = Eigen::ArrayXf;
-using const_segment = Eigen::Map<const Eigen::ArrayXf>;
+// Columns are scored in blocks of a fixed `block_columns`, so every temporary of the row kernels
+// is a fixed-size array on the stack that Eigen unrolls into whole vectors. A block may run past
+// the last frame into the tracks' zero padding; those columns are computed and dropped.
+constexpr int block_columns = 64;
+static_assert(block_columns <= track_padding);
+using array = Eigen::Array<float, block_columns, 1>;
+using const_segment = Eigen::Map<const array>;
 
-/// Frames [begin, begin + length) of row `row` of a track matrix.
-const_segment segment(const track_matrix& m, int row, int begin, int length) {
-    return const_segment(m.data() + static_cast<std::ptrdiff_t>(row) * m.cols() + begin, length);
+/// Frames [begin, begin + block_columns) of row `row` of a track matrix.
+const_segment segment(const track_matrix& m, int row, int begin) {
+    return const_segment(m.data() + static_cast<std::ptrdiff_t>(row) * m.cols() + begin);
 }
 
 /// asin for arguments in [0, 1], vectorized (the Cephes asinf polynomial, relative error ~1e-7).
 array asin_unit(const array& a) {
+    const auto polynomial = [](const array& z, const array& x) {
+        return ((((4.2163199048e-2f * z + 2.4181311049e-2f) * z + 4.5470025998e-2f) * z + 7.4953002686e-2f) * z +
+                1.6666752422e-1f) * z * x + x;
+    };
     const auto big = a > 0.5f;
+    // Arguments above 0.5 (rotations over 120 degrees) are rare: skip their branch when none is.
+    if (!big.any()) return polynomial(a * a, a);
     const array z = big.select(0.5f * (1.0f - a), a * a);
-    const array x = big.select(z.sqrt(), a);
-    const array p = ((((4.2163199048e-2f * z + 2.4181311049e-2f) * z + 4.5470025998e-2f) * z + 7.4953002686e-2f) * z +
-                     1.6666752422e-1f) * z * x + x;
+    const array p = polynomial(z, big.select(z.sqrt(), a));
     return big.select(static_cast<float>(std::numbers::pi / 2) - 2.0f * p, p);
 }
 
@@ -40,8 +49,11 @@ void add_measured(array& acc, float weight, const array& x, const measure& f) {
     }
 }
 
-/// acc += weight * F(sqrt(squared)), skipping the square root where F does not need it.
-void add_measured_squared(array& acc, float weight, const array& squared, const measure& f) {
+/// acc += weight * F(sqrt(squared)), skipping the square root where F does not need it. Takes
+/// an expression, so a point's distance computation fuses into one loop, evaluated once here.
+template <class X>
+void add_measured_squared(array& acc, float weight, const Eigen::ArrayBase<X>& squared_expression, const measure& f) {
+    const array squared = squared_expression;
     switch (f.kind) {
         case measure_kind::square: acc += weight * squared; break;
         case measure_kind::power: acc += weight * (static_cast<float>(0.5 * f.n) * squared.log()).exp(); break;
@@ -50,24 +62,25 @@ void add_measured_squared(array& acc, float weight, const array& squared, const 
 }
 
 /// The angle 2 acos(|q . q'|) between unit quaternions, computed as 4 asin(|q - q'| / 2) with q'
-/// on q's side: accurate for small angles, where the acos form loses half its digits in float.
-array rotation_angle(float aw, float ax, float ay, float az, const array& bw, const array& bx, const array& by,
-                     const array& bz) {
-    const array side = ((aw * bw + ax * bx + ay * by + az * bz) < 0.0f).select(array::Constant(bw.size(), -1.0f), 1.0f);
-    const array half_chord = 0.5f * ((aw - side * bw).square() + (ax - side * bx).square() + (ay - side * by).square() +
-                                     (az - side * bz).square())
-                                        .sqrt();
-    return 4.0f * asin_unit(half_chord.min(1.0f));
+/// on q's side (the nearer of q' and -q'): accurate for small angles, where the acos form loses
+/// half its digits in float.
+template <class W, class X, class Y, class Z>
+array rotation_angle(float aw, float ax, float ay, float az, const Eigen::ArrayBase<W>& bw, const Eigen::ArrayBase<X>& bx,
+                     const Eigen::ArrayBase<Y>& by, const Eigen::ArrayBase<Z>& bz) {
+    const auto chord_to = [&](float side) {
+        return (aw - side * bw).square() + (ax - side * bx).square() + (ay - side * by).square() + (az - side * bz).square();
+    };
+    const array half_chord = (0.5f * chord_to(1.0f).min(chord_to(-1.0f)).sqrt()).min(1.0f);
+    return 4.0f * asin_unit(half_chord);
 }
 
 /// Per-row alignment of B onto A for the tile's columns: cos, sin, translation, and the cos and
 /// sin of half the yaw (for turning B's pelvis rotation).
 struct row_alignment {
     array cos, sin, x0, z0, half_cos, half_sin;
-    void resize(int n) {
-        for (array* a : {&cos, &sin, &x0, &z0, &half_cos, &half_sin}) a->resize(n);
-    }
 };
+
+using prefix_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 class tile_kernel {
 public:
@@ -78,21 +91,24 @@ public:
         const int cols = j1 - j0;
         out.resize(static_cast<std::size_t>(i1 - i0) * cols);
         cross_products(i0, i1, j0, j1);
-        align_.resize(cols);
-        array acc(cols);
-        for (int i = i0; i < i1; ++i) {
-            align_row(i, j0, j1);
-            acc.setZero();
-            add_positions(acc, i, j0, cols);
-            add_velocities(acc, i, j0, cols);
-            add_rotations(acc, i, j0, cols);
-            std::copy(acc.data(), acc.data() + cols, out.begin() + static_cast<std::ptrdiff_t>(i - i0) * cols);
-        }
+        for (int i = i0; i < i1; ++i)
+            for (int b0 = j0; b0 < j1; b0 += block_columns) {
+                const int b1 = std::min(j1, b0 + block_columns);
+                align_row(i, b0, b1);
+                array acc = array::Zero();
+                add_positions(acc, i, b0);
+                add_velocities(acc, i, b0);
+                add_rotations(acc, i, b0);
+                std::copy(acc.data(), acc.data() + (b1 - b0),
+                          out.begin() + static_cast<std::ptrdiff_t>(i - i0) * cols + (b0 - j0));
+            }
     }
 
 private:
     /// Per frame pair of the tile and its window halo: sum_k w (x x' + z z') and sum_k w (x z' - x' z),
-    /// as matrix products, then summed along diagonals so any window's sum is two look-ups.
+    /// as matrix products, then summed along diagonals so any window's sum is two look-ups. Row
+    /// and column 0 of the prefix matrices are zeros, so a sum from the halo's first frame needs
+    /// no special case.
     void cross_products(int i0, int i1, int j0, int j1) {
         row0_ = std::max(0, i0 - h_);
         col0_ = std::max(0, j0 - h_);
@@ -103,25 +119,38 @@ private:
         const Eigen::MatrixXd az = a_.cloud_z.middleRows(row0_, rows) * w.asDiagonal();
         const auto bx = b_.cloud_x.middleRows(col0_, cols);
         const auto bz = b_.cloud_z.middleRows(col0_, cols);
-        dot_.noalias() = ax * bx.transpose();
-        dot_.noalias() += az * bz.transpose();
-        cross_.noalias() = ax * bz.transpose();
-        cross_.noalias() -= az * bx.transpose();
-        for (int r = 1; r < rows; ++r)
-            for (int c = 1; c < cols; ++c) {
+        dot_.setZero(rows + 1, cols + 1);
+        cross_.setZero(rows + 1, cols + 1);
+        auto dot = dot_.bottomRightCorner(rows, cols);
+        auto cross = cross_.bottomRightCorner(rows, cols);
+        dot.noalias() = ax * bx.transpose();
+        dot.noalias() += az * bz.transpose();
+        cross.noalias() = ax * bz.transpose();
+        cross.noalias() -= az * bx.transpose();
+        for (int r = 1; r <= rows; ++r)
+            for (int c = 1; c <= cols; ++c) {
                 dot_(r, c) += dot_(r - 1, c - 1);
                 cross_(r, c) += cross_(r - 1, c - 1);
             }
     }
 
     /// The window sum along the diagonal through (i, j) for offsets lo..hi.
-    static double diagonal_sum(const Eigen::MatrixXd& prefix, int r, int c, const detail::window_range& window) {
-        const double through_hi = prefix(r + window.hi, c + window.hi);
-        const int r_before = r + window.lo - 1, c_before = c + window.lo - 1;
-        return r_before >= 0 && c_before >= 0 ? through_hi - prefix(r_before, c_before) : through_hi;
+    double diagonal_sum(const prefix_matrix& prefix, int i, int j, const detail::window_range& window) const {
+        const int r = i - row0_ + 1, c = j - col0_ + 1;
+        return prefix(r + window.hi, c + window.hi) - prefix(r + window.lo - 1, c + window.lo - 1);
     }
 
+    /// Fills the alignment of columns [j0, j1); the rest of the block gets the identity.
     void align_row(int i, int j0, int j1) {
+        const bool full_windows = i >= h_ && i + h_ < a_.frames && j0 >= h_ && j1 + h_ <= b_.frames;
+        if (full_windows && j1 - j0 == block_columns) {
+            align_block(i, j0);
+            return;
+        }
+        for (int c = j1 - j0; c < block_columns; ++c) {
+            align_.cos[c] = align_.half_cos[c] = 1;
+            align_.sin[c] = align_.half_sin[c] = align_.x0[c] = align_.z0[c] = 0;
+        }
         const double weight_per_frame = a_.cloud_weights.sum();
         for (int j = j0; j < j1; ++j) {
             const auto window = detail::window_around(i, j, h_, a_.frames, b_.frames);
@@ -131,8 +160,8 @@ private:
             s.z = a_.prefix_wz[i + window.hi + 1] - a_.prefix_wz[i + window.lo];
             s.xb = b_.prefix_wx[j + window.hi + 1] - b_.prefix_wx[j + window.lo];
             s.zb = b_.prefix_wz[j + window.hi + 1] - b_.prefix_wz[j + window.lo];
-            s.dot = diagonal_sum(dot_, i - row0_, j - col0_, window);
-            s.cross = diagonal_sum(cross_, i - row0_, j - col0_, window);
+            s.dot = diagonal_sum(dot_, i, j, window);
+            s.cross = diagonal_sum(cross_, i, j, window);
             const detail::floor_fit fit = detail::solve_floor_fit(s);
             const int c = j - j0;
             align_.cos[c] = static_cast<float>(fit.cos);
@@ -146,53 +175,82 @@ private:
         }
     }
 
-    void add_positions(array& acc, int i, int j0, int cols) {
+    /// align_row for a whole block whose windows all hold 2h + 1 frame pairs: the same closed form
+    /// as solve_floor_fit, vectorized over the block's columns (in double, for the cancellation).
+    void align_block(int i, int j0) {
+        using wide = Eigen::Array<double, block_columns, 1>;
+        using wide_map = Eigen::Map<const wide>;
+        const double w = (2 * h_ + 1) * a_.cloud_weights.sum();
+        const double x = a_.prefix_wx[i + h_ + 1] - a_.prefix_wx[i - h_];
+        const double z = a_.prefix_wz[i + h_ + 1] - a_.prefix_wz[i - h_];
+        const wide xb = wide_map(b_.prefix_wx.data() + j0 + h_ + 1) - wide_map(b_.prefix_wx.data() + j0 - h_);
+        const wide zb = wide_map(b_.prefix_wz.data() + j0 + h_ + 1) - wide_map(b_.prefix_wz.data() + j0 - h_);
+        const int r = i - row0_ + 1, c = j0 - col0_ + 1;
+        const auto diagonal = [&](const prefix_matrix& prefix) {
+            return wide_map(&prefix(r + h_, c + h_)) - wide_map(&prefix(r - h_ - 1, c - h_ - 1));
+        };
+        const wide numerator = diagonal(cross_) - (x * zb - xb * z) / w;
+        const wide denominator = diagonal(dot_) - (x * xb + z * zb) / w;
+        const wide radius = (numerator.square() + denominator.square()).sqrt();
+        const auto turned = radius > 0.0;
+        const wide cos = turned.select(denominator / radius, 1.0);
+        const wide sin = turned.select(numerator / radius, 0.0);
+        const wide half_cos = (0.5 * (1 + cos)).max(0.0).sqrt();
+        align_.cos = cos.cast<float>();
+        align_.sin = sin.cast<float>();
+        align_.x0 = ((x - xb * cos - zb * sin) / w).cast<float>();
+        align_.z0 = ((z + xb * sin - zb * cos) / w).cast<float>();
+        align_.half_cos = half_cos.cast<float>();
+        align_.half_sin = (half_cos > 1e-6).select(sin / (2 * half_cos), 1.0).cast<float>();
+    }
+
+    void add_positions(array& acc, int i, int j0) {
         const weighted_points& pa = a_.positions;
         const weighted_points& pb = b_.positions;
         const measure& f = a_.scoring_metric.measure_of(term_kind::positions);
         for (std::size_t p = 0; p < pa.points.size(); ++p) {
             const int k = static_cast<int>(p);
-            const auto bx = segment(pb.x, k, j0, cols), by = segment(pb.y, k, j0, cols), bz = segment(pb.z, k, j0, cols);
-            const array dx = pa.x(k, i) - (align_.cos * bx + align_.sin * bz + align_.x0);
-            const array dz = pa.z(k, i) - (align_.cos * bz - align_.sin * bx + align_.z0);
+            const auto bx = segment(pb.x, k, j0), by = segment(pb.y, k, j0), bz = segment(pb.z, k, j0);
+            const auto dx = pa.x(k, i) - (align_.cos * bx + align_.sin * bz + align_.x0);
+            const auto dz = pa.z(k, i) - (align_.cos * bz - align_.sin * bx + align_.z0);
             add_measured_squared(acc, pa.weights[p], dx.square() + (pa.y(k, i) - by).square() + dz.square(), f);
         }
     }
 
-    void add_velocities(array& acc, int i, int j0, int cols) {
+    void add_velocities(array& acc, int i, int j0) {
         const weighted_points& va = a_.velocities;
         const weighted_points& vb = b_.velocities;
         const measure& f = a_.scoring_metric.measure_of(term_kind::velocities);
         for (std::size_t p = 0; p < va.points.size(); ++p) {
             const int k = static_cast<int>(p);
-            const auto bx = segment(vb.x, k, j0, cols), by = segment(vb.y, k, j0, cols), bz = segment(vb.z, k, j0, cols);
-            const array dx = va.x(k, i) - (align_.cos * bx + align_.sin * bz);
-            const array dz = va.z(k, i) - (align_.cos * bz - align_.sin * bx);
+            const auto bx = segment(vb.x, k, j0), by = segment(vb.y, k, j0), bz = segment(vb.z, k, j0);
+            const auto dx = va.x(k, i) - (align_.cos * bx + align_.sin * bz);
+            const auto dz = va.z(k, i) - (align_.cos * bz - align_.sin * bx);
             add_measured_squared(acc, va.weights[p], dx.square() + (va.y(k, i) - by).square() + dz.square(), f);
         }
     }
 
-    void add_rotations(array& acc, int i, int j0, int cols) {
+    void add_rotations(array& acc, int i, int j0) {
         const measure& f = a_.scoring_metric.measure_of(term_kind::angles);
         if (a_.pelvis_weight > 0) {
             // B's pelvis turned by the yaw: q_y(theta) * q_B, with q_y = (cos theta/2, 0, sin theta/2, 0).
             const auto& qa = a_.pelvis_rotation;
-            const auto bw = segment(b_.pelvis_rotation, 0, j0, cols), bx = segment(b_.pelvis_rotation, 1, j0, cols);
-            const auto by = segment(b_.pelvis_rotation, 2, j0, cols), bz = segment(b_.pelvis_rotation, 3, j0, cols);
+            const auto bw = segment(b_.pelvis_rotation, 0, j0), bx = segment(b_.pelvis_rotation, 1, j0);
+            const auto by = segment(b_.pelvis_rotation, 2, j0), bz = segment(b_.pelvis_rotation, 3, j0);
             const array& ch = align_.half_cos;
             const array& sh = align_.half_sin;
+            const array turned_w = ch * bw - sh * by, turned_x = ch * bx + sh * bz;
+            const array turned_y = ch * by + sh * bw, turned_z = ch * bz - sh * bx;
             add_measured(acc, a_.pelvis_weight,
-                         rotation_angle(qa(0, i), qa(1, i), qa(2, i), qa(3, i), ch * bw - sh * by, ch * bx + sh * bz,
-                                        ch * by + sh * bw, ch * bz - sh * bx),
-                         f);
+                         rotation_angle(qa(0, i), qa(1, i), qa(2, i), qa(3, i), turned_w, turned_x, turned_y, turned_z), f);
         }
         const weighted_rotations& ra = a_.local_rotations;
         const weighted_rotations& rb = b_.local_rotations;
         for (std::size_t p = 0; p < ra.joints.size(); ++p) {
             const int k = static_cast<int>(p);
             add_measured(acc, ra.weights[p],
-                         rotation_angle(ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i), segment(rb.w, k, j0, cols),
-                                        segment(rb.x, k, j0, cols), segment(rb.y, k, j0, cols), segment(rb.z, k, j0, cols)),
+                         rotation_angle(ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i), segment(rb.w, k, j0),
+                                        segment(rb.x, k, j0), segment(rb.y, k, j0), segment(rb.z, k, j0)),
                          f);
         }
     }
@@ -201,7 +259,7 @@ private:
     const frame_features& b_;
     const int h_;
     int row0_ = 0, col0_ = 0;
-    Eigen::MatrixXd dot_, cross_;
+    prefix_matrix dot_, cross_;
     row_alignment align_;
 };
 
@@ -224,6 +282,7 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
                  const tile_visitor& visit) {
     check_comparable(a, b);
     const int size = std::max(1, options.tile_size);
+    const int halo = std::max(0, options.halo);
     const int tile_rows = (a.frames + size - 1) / size;
     const int tile_cols = (b.frames + size - 1) / size;
     const int tiles = tile_rows * tile_cols;
@@ -238,10 +297,14 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
         for (int t = next++; t < tiles; t = next++) {
             try {
                 score_tile tile;
-                tile.row_begin = (t / tile_cols) * size;
-                tile.row_end = std::min(a.frames, tile.row_begin + size);
-                tile.col_begin = (t % tile_cols) * size;
-                tile.col_end = std::min(b.frames, tile.col_begin + size);
+                tile.core_row_begin = (t / tile_cols) * size;
+                tile.core_row_end = std::min(a.frames, tile.core_row_begin + size);
+                tile.core_col_begin = (t % tile_cols) * size;
+                tile.core_col_end = std::min(b.frames, tile.core_col_begin + size);
+                tile.row_begin = std::max(0, tile.core_row_begin - halo);
+                tile.row_end = std::min(a.frames, tile.core_row_end + halo);
+                tile.col_begin = std::max(0, tile.core_col_begin - halo);
+                tile.col_end = std::min(b.frames, tile.core_col_end + halo);
                 kernel.run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, scores);
                 tile.scores = scores;
                 const std::lock_guard lock(visiting);
@@ -264,8 +327,8 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
 Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b, const scoring_options& options) {
     Eigen::MatrixXf scores(a.frames, b.frames);
     score_tiles(a, b, options, [&](const score_tile& tile) {
-        for (int i = tile.row_begin; i < tile.row_end; ++i)
-            for (int j = tile.col_begin; j < tile.col_end; ++j) scores(i, j) = tile.at(i, j);
+        for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
+            for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) scores(i, j) = tile.at(i, j);
     });
     return scores;
 }

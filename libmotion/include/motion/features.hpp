@@ -9,8 +9,10 @@
 
 namespace motion {
 
-/// points x frames, each point's track contiguous over frames (what the kernels stream through).
+/// points x (frames + track_padding), each point's track contiguous over frames (what the kernels
+/// stream through), then zeros, so a kernel can read whole SIMD blocks past the last frame.
 using track_matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr int track_padding = 64;
 
 /// Points of one term with a non-zero weight, their weights (the term's coefficient folded in),
 /// and their x, y, z tracks.
@@ -39,7 +41,8 @@ struct frame_features {
     int window_half = 0;                   ///< h: the alignment window is 2h + 1 frames
     int pelvis = 0;
     double unit = 1;                       ///< file units per length unit
-    Eigen::Vector2d centre{0, 0};          ///< file units (x, z) subtracted before scaling
+    Eigen::Vector2d centre{0, 0};          ///< the pelvis' mean floor position (x, z), file units,
+                                           ///< subtracted before scaling to keep floats precise
 
     /// The alignment's point cloud, frames x points, in double: its sums cancel heavily.
     std::vector<int> cloud_points;

@@ -27,6 +27,11 @@ struct world_motion {
 /// G_k = G_parent(k) * T(t_k) * R_k for every point and frame.
 world_motion forward_kinematics(const clip& c);
 
+/// The same for one frame, into caller-provided spans of c.points() entries: for streaming
+/// through long clips without holding every frame's transforms.
+void forward_kinematics(const clip& c, int frame, std::span<Eigen::Vector3d> positions,
+                        std::span<Eigen::Quaterniond> rotations);
+
 /// Velocities of every point in file units per second: central differences, one-sided at the
 /// first and last frame; all zero for a one-frame motion. frames x points like the positions.
 std::vector<Eigen::Vector3d> velocities(const world_motion& m);

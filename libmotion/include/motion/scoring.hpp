@@ -8,10 +8,14 @@
 
 namespace motion {
 
-/// A block of frame pairs: rows are frames of A, columns frames of B, scores row-major.
+/// A block of frame pairs: rows are frames of A, columns frames of B, scores row-major. The
+/// tile owns the pairs of its core; with a halo, its scores reach that many frames further on
+/// every side (clipped to the clips), so a neighbourhood test needs no other tile.
 struct score_tile {
     int row_begin = 0, row_end = 0;
     int col_begin = 0, col_end = 0;
+    int core_row_begin = 0, core_row_end = 0;
+    int core_col_begin = 0, core_col_end = 0;
     std::span<const float> scores;
 
     int rows() const { return row_end - row_begin; }
@@ -21,8 +25,9 @@ struct score_tile {
 };
 
 struct scoring_options {
-    int tile_size = 64;  ///< frames per tile side
+    int tile_size = 64;  ///< frames per side of a tile's core
     int threads = 0;     ///< 0: all cores
+    int halo = 0;        ///< frames of overlap scored around each core
 };
 
 /// Called once per tile, in no fixed order, one call at a time (calls are serialized, so the

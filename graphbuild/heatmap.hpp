@@ -1,0 +1,22 @@
+#pragma once
+// Heatmap PNGs of frame-pair scores, like the maps of the perceptual-metric paper.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <utility>
+#include <vector>
+
+namespace graphbuild {
+
+struct heatmap_marks {
+    std::vector<std::pair<int, int>> minima;       ///< (row, column): white dots
+    std::vector<std::pair<int, int>> transitions;  ///< chosen ones: red crosses
+    std::vector<std::pair<int, int>> curve;        ///< a path through the grid: red pixels
+};
+
+/// One pixel per frame pair (row i: frame i of A, top to bottom), the viridis ramp from the
+/// lowest score (dark) to the highest (yellow), and a legend bar with the range printed beside
+/// it. Written atomically. Throws motion::input_error if the file cannot be written.
+void write_heatmap_png(const std::filesystem::path& path, const Eigen::MatrixXf& scores, const heatmap_marks& marks);
+
+}  // namespace graphbuild

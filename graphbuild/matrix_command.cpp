@@ -1,0 +1,68 @@
+#include <charconv>
+#include <chrono>
+#include <iostream>
+#include <motion/atomic_file.hpp>
+#include <motion/bvh.hpp>
+#include <motion/minima.hpp>
+#include <motion/scoring.hpp>
+
+#include "commands.hpp"
+#include "heatmap.hpp"
+#include "options.hpp"
+
+namespace graphbuild {
+namespace {
+
+void write_csv(std::ostream& out, const Eigen::MatrixXf& scores) {
+    std::array<char, 32> buffer{};
+    for (int i = 0; i < scores.rows(); ++i) {
+        for (int j = 0; j < scores.cols(); ++j) {
+            if (j > 0) out.put(',');
+            const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), scores(i, j),
+                                           std::chars_format::general, 9).ptr;
+            out.write(buffer.data(), end - buffer.data());
+        }
+        out.put('\n');
+    }
+}
+
+}  // namespace
+
+void add_matrix_command(CLI::App& app) {
+    struct options {
+        std::string a, b, metric, csv, png;
+        int threads = 0;
+        int radius = 1;
+    };
+    auto opts = std::make_shared<options>();
+    auto* cmd = app.add_subcommand("matrix", "Score every frame of A against every frame of B with the perceptual metric");
+    cmd->add_option("a", opts->a, "BVH file A (rows)")->required();
+    cmd->add_option("b", opts->b, "BVH file B (columns; default: A)");
+    cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
+    cmd->add_option("--csv", opts->csv, "Write the scores as CSV: a line per frame of A, 9 significant digits");
+    cmd->add_option("--png", opts->png, "Write a heatmap with the local minima marked");
+    cmd->add_option("--radius", opts->radius, "Neighbourhood radius of a local minimum (default 1: 3 x 3)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->footer("Without --csv or --png the CSV goes to standard output.");
+    cmd->callback([opts] {
+        const motion::metric m = metric_from_option(opts->metric);
+        const motion::clip a = motion::load_bvh(opts->a);
+        const motion::frame_features fa = motion::make_features(a, m);
+        const motion::frame_features fb = opts->b.empty() ? fa : motion::make_features(motion::load_bvh(opts->b), m);
+        const auto start = std::chrono::steady_clock::now();
+        const Eigen::MatrixXf scores = motion::score_matrix(fa, fb, {.threads = opts->threads});
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::cerr << fa.frames << " x " << fb.frames << " frame pairs scored in " << seconds << " s\n";
+        if (!opts->csv.empty())
+            motion::write_file_atomically(opts->csv, [&](std::ostream& out) { write_csv(out, scores); });
+        if (!opts->png.empty()) {
+            heatmap_marks marks;
+            for (const auto& minimum : motion::local_minima(scores, opts->radius)) marks.minima.emplace_back(minimum.i, minimum.j);
+            write_heatmap_png(opts->png, scores, marks);
+        }
+        if (opts->csv.empty() && opts->png.empty()) write_csv(std::cout, scores);
+    });
+}
+
+}  // namespace graphbuild

@@ -1,0 +1,136 @@
+// Benchmark of all-pairs scoring: the tiled fast path against the reference formulas, measured
+// side by side in one process. Prints figures; asserts nothing (see docs/performance.md).
+//
+//   bench_scoring [DATA_DIR]
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <motion/bvh.hpp>
+#include <motion/scoring.hpp>
+#include <thread>
+
+#include "../reference_metric.hpp"
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double peak_rss_mib() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+/// Pairs per second of the tiled path, streaming tiles to a visitor that keeps only a checksum.
+double fast_rate(const motion::frame_features& a, const motion::frame_features& b, int threads, double& checksum) {
+    double best = 0;
+    for (int repeat = 0; repeat < 5; ++repeat) {
+        checksum = 0;
+        const auto start = std::chrono::steady_clock::now();
+        motion::score_tiles(a, b, {.threads = threads}, [&](const motion::score_tile& tile) {
+            for (const float s : tile.scores) checksum += s;
+        });
+        best = std::max(best, static_cast<double>(a.frames) * b.frames / seconds_since(start));
+    }
+    return best;
+}
+
+/// Pairs per second of the reference over an evenly spread sample of pairs, best of three runs
+/// (as for the fast path: the fastest run is the one least disturbed by the machine's other load).
+double reference_rate(const reference::prepared_clip& a, const reference::prepared_clip& b, const motion::metric& m) {
+    constexpr int sample = 4000;
+    double best = 0, sink = 0;
+    for (int repeat = 0; repeat < 3; ++repeat) {
+        const auto start = std::chrono::steady_clock::now();
+        for (int n = 0; n < sample; ++n) sink += reference::score(a, b, m, (n * 7) % a.clip.frames, (n * 13) % b.clip.frames);
+        best = std::max(best, sample / seconds_since(start));
+    }
+    if (sink < 0) std::puts("");  // keeps the loop from being optimized away
+    return best;
+}
+
+motion::clip repeated(const motion::clip& c, int times) {
+    motion::clip out = c;
+    out.frames = c.frames * times;
+    for (int t = 1; t < times; ++t) {
+        out.rotations.insert(out.rotations.end(), c.rotations.begin(), c.rotations.end());
+        out.translations.insert(out.translations.end(), c.translations.begin(), c.translations.end());
+    }
+    return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string data = argc > 1 ? argv[1] : MOTION_DATA_DIR;
+    const auto a = motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_normal_001.bvh");
+    const auto b = motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_active_001.bvh");
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    std::printf("all three terms on all points; %d cores; A = %s, B = %s\n", cores, a.name.c_str(), b.name.c_str());
+    std::printf("%-8s %-7s %7s %9s %12s %12s %12s %8s %8s\n", "measure", "pair", "frames", "pairs", "1 thread/s",
+                "all cores/s", "reference/s", "x ref 1", "x ref all");
+    const std::vector<std::pair<const char*, motion::measure>> measures{
+        {"square", {motion::measure_kind::square}},
+        {"abs", {motion::measure_kind::abs}},
+        {"sigmoid", {motion::measure_kind::sigmoid, 10, 0.2}},
+        {"power", {.kind = motion::measure_kind::power, .n = 0.3}},
+    };
+    for (const auto& [name, f] : measures) {
+        motion::metric m;
+        m.measure = f;
+        m.angles.coefficient = m.positions.coefficient = 1;
+        m.velocities.coefficient = 0.1;
+        const auto fa = motion::make_features(a, m);
+        const auto ra = reference::prepare(a, m);
+        for (const auto* which : {"A x A", "A x B"}) {
+            const bool self = which[4] == 'A';
+            const auto fb = self ? fa : motion::make_features(b, m);
+            const auto rb = self ? ra : reference::prepare(b, m);
+            double checksum = 0;
+            const double one = fast_rate(fa, fb, 1, checksum);
+            const double all = fast_rate(fa, fb, cores, checksum);
+            const double ref = reference_rate(ra, rb, m);
+            std::printf("%-8s %-7s %3dx%-3d %9lld %12.3g %12.3g %12.3g %8.1f %8.1f\n", name, which, fa.frames, fb.frames,
+                        static_cast<long long>(fa.frames) * fb.frames, one, all, ref, one / ref, all / ref);
+        }
+    }
+
+    // Peak memory with streamed tiles must not grow with the clips' length: each length is run in
+    // a fresh child process (load, features, scoring), so its high-water mark is its own.
+    std::printf("\npeak memory of a whole run (load, features, streamed scoring, no matrix), A x A repeated:\n");
+    double first_peak = 0;
+    for (const int times : {1, 4, 16}) {
+        int channel[2];
+        if (pipe(channel) != 0) return 2;
+        const pid_t child = fork();
+        if (child == 0) {
+            const motion::metric m = motion::default_metric();
+            const auto f = motion::make_features(repeated(motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_normal_001.bvh"), times), m);
+            double sum = 0;
+            const auto start = std::chrono::steady_clock::now();
+            motion::score_tiles(f, f, {.threads = cores}, [&](const motion::score_tile& tile) {
+                for (const float v : tile.scores) sum += v;
+            });
+            const double result[3] = {peak_rss_mib(), static_cast<double>(f.frames) * f.frames / seconds_since(start), sum};
+            const bool sent = write(channel[1], result, sizeof result) == static_cast<ssize_t>(sizeof result);
+            _exit(sent ? 0 : 1);
+        }
+        double result[3] = {0, 0, 0};
+        const bool received = read(channel[0], result, sizeof result) == static_cast<ssize_t>(sizeof result);
+        waitpid(child, nullptr, 0);
+        close(channel[0]);
+        close(channel[1]);
+        if (!received) return 2;
+        if (times == 1) first_peak = result[0];
+        std::printf("  %2dx (%5d frames, %11.0f pairs): peak %.1f MiB (%+.1f %%), %.3g pairs/s\n", times, a.frames * times,
+                    std::pow(a.frames * times, 2.0), result[0], 100 * (result[0] / first_peak - 1), result[1]);
+    }
+    return 0;
+}
