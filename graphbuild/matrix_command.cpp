@@ -1,5 +1,4 @@
 #include <charconv>
-#include <chrono>
 #include <iostream>
 #include <motion/atomic_file.hpp>
 #include <motion/bvh.hpp>
@@ -50,10 +49,7 @@ void add_matrix_command(CLI::App& app) {
         const motion::clip a = motion::load_bvh(opts->a);
         const motion::frame_features fa = motion::make_features(a, m);
         const motion::frame_features fb = opts->b.empty() ? fa : motion::make_features(motion::load_bvh(opts->b), m);
-        const auto start = std::chrono::steady_clock::now();
         const Eigen::MatrixXf scores = motion::score_matrix(fa, fb, {.threads = opts->threads});
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::cerr << fa.frames << " x " << fb.frames << " frame pairs scored in " << seconds << " s\n";
         if (!opts->csv.empty())
             motion::write_file_atomically(opts->csv, [&](std::ostream& out) { write_csv(out, scores); });
         if (!opts->png.empty()) {

@@ -9,10 +9,11 @@ file(WRITE ${work}/bad_frame.bvh
 
 # cli_test(NAME EXIT code ARGS args... [STDERR text] [STDOUT regex] [NO_FILE path] [FILE path regex])
 function(cli_test name)
-  cmake_parse_arguments(T "" "EXIT;STDERR;STDOUT;NO_FILE" "ARGS;FILE" ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "EXIT;STDERR;STDOUT;NO_FILE" "ARGS;FILE")
   set(defs -DEXPECT_EXIT=${T_EXIT})
   if(DEFINED T_STDERR)
-    list(APPEND defs "-DEXPECT_STDERR=${T_STDERR}")
+    string(REPLACE ";" "^^" stderr_arg "${T_STDERR}")
+    list(APPEND defs "-DEXPECT_STDERR=${stderr_arg}")
   endif()
   if(DEFINED T_STDOUT)
     list(APPEND defs "-DSTDOUT_MATCHES=${T_STDOUT}")
@@ -47,3 +48,24 @@ cli_test(fk_out EXIT 0 ARGS fk ${bandai} --end 2 --out ${work}/fk.json FILE ${wo
 cli_test(fk_bad_frame EXIT 1 ARGS fk ${work}/bad_frame.bvh --out ${work}/fk_bad.json NO_FILE ${work}/fk_bad.json
          STDERR "graphbuild: error: ${work}/bad_frame.bvh:15:1: frame 1 has 2 values, expected 3")
 cli_test(fk_bad_stride EXIT 105 ARGS fk ${bandai} --stride 0)
+
+file(WRITE ${work}/bad_field.json "{\"fps\": 30, \"terms\": {\"angles\": {\"coefficient\": 1, \"wieghts\": {}}}}")
+file(WRITE ${work}/bad_joint.json "{\"terms\": {\"angles\": {\"weights\": {\"Hed\": 1}}}}")
+file(WRITE ${work}/sigmoid.json "{\"measure\": {\"kind\": \"sigmoid\", \"s\": 10, \"c\": 0.2}}")
+set(bandai2 ${data}/walk_styles/bandai_namco_1/dataset-1_walk_active_002.bvh)
+
+cli_test(matrix_csv EXIT 0 ARGS matrix ${bandai} ${bandai2} --metric ${work}/sigmoid.json --csv ${work}/m.csv
+         FILE ${work}/m.csv "^[0-9.e+-]+(,[0-9.e+-]+)*\n")
+cli_test(matrix_stdout EXIT 0 ARGS matrix ${data}/walk_styles/bandai_namco_1/dataset-1_walk_normal_002.bvh
+         STDOUT "^0,0\\.[0-9]+,[0-9.e+-,]+\n[0-9.e+-]+,0,")
+cli_test(matrix_png EXIT 0 ARGS matrix ${bandai} --png ${work}/m.png --threads 1 FILE ${work}/m.png "^.PNG")
+cli_test(matrix_bad_field EXIT 1 ARGS matrix ${bandai} --metric ${work}/bad_field.json --csv ${work}/never.csv
+         NO_FILE ${work}/never.csv
+         STDERR "graphbuild: error: ${work}/bad_field.json: terms.angles.wieghts: unknown field; expected one of coefficient, weights, measure")
+cli_test(matrix_bad_joint EXIT 1 ARGS matrix ${bandai} --metric ${work}/bad_joint.json --png ${work}/never.png
+         NO_FILE ${work}/never.png
+         STDERR "graphbuild: error: ${work}/bad_joint.json: terms.angles.weights.Hed: unknown joint 'Hed' in this skeleton")
+cli_test(matrix_skeletons EXIT 1 ARGS matrix ${bandai} ${data}/cmu/131_01.bvh
+         STDERR "graphbuild: error: 131_01: its skeleton differs from dataset-1_walk_active_001's; clips of different skeletons cannot be compared")
+cli_test(matrix_unwritable EXIT 1 ARGS matrix ${bandai} --csv ${work}/no/such/dir/m.csv
+         STDERR "graphbuild: error: ${work}/no/such/dir/m.csv: cannot open for writing")
