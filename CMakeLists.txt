@@ -25,11 +25,6 @@ if(MOTION_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-if(MOTION_NATIVE)
-  # The scoring kernels are vectorized with Eigen; AVX2/AVX-512 roughly double their speed.
-  add_compile_options(-march=native)
-endif()
-
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
@@ -41,8 +36,8 @@ target_compile_options(motion_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                        # GCC 12 warns falsely on "literal" + std::string (GCC bug 105329).
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(MOTION_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # GCC 12's AVX-512 intrinsics headers trip -Wmaybe-uninitialized (GCC bug 105593).
-  target_compile_options(motion_warnings INTERFACE -Wno-maybe-uninitialized)
+  # GCC 12 AVX-512 intrinsics headers trip the uninitialized warnings (GCC bug 105593).
+  target_compile_options(motion_warnings INTERFACE -Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
 
 include(GNUInstallDirs)

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
     graphbuild::add_info_command(app);
     graphbuild::add_fk_command(app);
     graphbuild::add_matrix_command(app);
+    graphbuild::add_build_command(app);
+    graphbuild::add_synth_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

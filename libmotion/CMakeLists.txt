@@ -1,6 +1,7 @@
 add_library(motion
   src/alignment.cpp
   src/atomic_file.cpp
+  src/blend.cpp
   src/bvh.cpp
   src/features.cpp
   src/input_error.cpp
@@ -10,12 +11,20 @@ add_library(motion
   src/resample.cpp
   src/scoring.cpp
   src/skeleton.cpp
+  src/timewarp.cpp
+  src/transitions.cpp
 )
 add_library(motion::motion ALIAS motion)
 target_include_directories(motion PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(motion PUBLIC cxx_std_20)
+if(MOTION_NATIVE)
+  # The scoring kernels are vectorized with Eigen; AVX2/AVX-512 roughly double their speed. Public,
+  # because Eigen's alignment, and with it the ABI of Eigen types, follows the instruction set:
+  # whoever links the library must be built the same way.
+  target_compile_options(motion PUBLIC -march=native)
+endif()
 target_link_libraries(motion PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads
                       $<BUILD_INTERFACE:motion_warnings>)
 set_target_properties(motion PROPERTIES EXPORT_NAME motion POSITION_INDEPENDENT_CODE ON)

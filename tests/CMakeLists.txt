@@ -27,7 +27,8 @@ add_subdirectory(cli)
 # A separate CMake project that finds the installed package and links motion::motion.
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -DSANITIZE=${MOTION_SANITIZE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 
 if(MOTION_FUZZ)
   add_executable(fuzz_bvh fuzz/fuzz_bvh.cpp)

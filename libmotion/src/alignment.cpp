@@ -1,8 +1,21 @@
+#include <cmath>
 #include <motion/alignment.hpp>
+#include <numbers>
 
 #include "floor_fit.hpp"
 
 namespace motion {
+
+Eigen::Quaterniond floor_alignment::rotation() const {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()));
+}
+
+Eigen::Vector3d floor_alignment::apply(const Eigen::Vector3d& p) const { return rotation() * p + Eigen::Vector3d(x0, 0, z0); }
+
+floor_alignment floor_alignment::after(const floor_alignment& inner) const {
+    const Eigen::Vector3d shift = apply(Eigen::Vector3d(inner.x0, 0, inner.z0));
+    return {std::remainder(theta + inner.theta, 2 * std::numbers::pi), shift.x(), shift.z()};
+}
 
 floor_alignment align_frames(const frame_features& a, const frame_features& b, int i, int j) {
     const auto window = detail::window_around(i, j, a.window_half, a.frames, b.frames);

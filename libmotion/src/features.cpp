@@ -53,8 +53,9 @@ Eigen::Vector3d pelvis_position(const clip& c, int frame, int pelvis) {
 }  // namespace
 
 frame_features make_features(const clip& original, const metric& m) {
+    // Resample only when needed: a copy of a long clip would be most of the memory used here.
     std::optional<clip> resampled;
-    if (m.fps && std::abs(*m.fps * original.frame_time - 1.0) > 1e-6) resampled = resample(original, *m.fps);
+    if (m.fps && std::abs(*m.fps * original.frame_time - 1.0) > 1e-6) resampled = at_rate(original, m.fps);
     const clip& c = resampled ? *resampled : original;
 
     frame_features out;

@@ -29,4 +29,9 @@ clip resample(const clip& c, double fps) {
     return out;
 }
 
+clip at_rate(const clip& c, std::optional<double> fps) {
+    if (!fps || std::abs(*fps * c.frame_time - 1.0) <= 1e-6) return c;
+    return resample(c, *fps);
+}
+
 }  // namespace motion

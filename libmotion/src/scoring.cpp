@@ -307,8 +307,12 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
                 tile.col_end = std::min(b.frames, tile.core_col_end + halo);
                 kernel.run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, scores);
                 tile.scores = scores;
-                const std::lock_guard lock(visiting);
-                if (!failure) visit(tile);
+                if (options.concurrent_visits) {
+                    visit(tile);
+                } else {
+                    const std::lock_guard lock(visiting);
+                    if (!failure) visit(tile);
+                }
             } catch (...) {
                 const std::lock_guard lock(visiting);
                 if (!failure) failure = std::current_exception();
@@ -322,6 +326,13 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
         work();
     }
     if (failure) std::rethrow_exception(failure);
+}
+
+Eigen::MatrixXf score_block(const frame_features& a, const frame_features& b, int i0, int i1, int j0, int j1) {
+    check_comparable(a, b);
+    std::vector<float> scores;
+    tile_kernel(a, b).run(i0, i1, j0, j1, scores);
+    return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(scores.data(), i1 - i0, j1 - j0);
 }
 
 Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b, const scoring_options& options) {

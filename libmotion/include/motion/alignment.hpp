@@ -2,6 +2,7 @@
 // Kovar's floor alignment of one frame pair: the yaw and floor translation that best move clip
 // B's window of frames onto clip A's.
 
+#include <Eigen/Geometry>
 #include <motion/features.hpp>
 
 namespace motion {
@@ -12,6 +13,13 @@ struct floor_alignment {
     double theta = 0;  ///< radians, in (-pi, pi]
     double x0 = 0;
     double z0 = 0;
+
+    /// The rotation part, R_y(theta).
+    Eigen::Quaterniond rotation() const;
+    /// p -> R_y(theta) p + (x0, 0, z0).
+    Eigen::Vector3d apply(const Eigen::Vector3d& p) const;
+    /// This transform after `inner`: p -> this(inner(p)).
+    floor_alignment after(const floor_alignment& inner) const;
 };
 
 /// The closed-form least-squares alignment for frame pair (i, j) over the window of 2h + 1

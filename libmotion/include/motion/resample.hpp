@@ -2,6 +2,7 @@
 // Changing a clip's frame rate.
 
 #include <motion/clip.hpp>
+#include <optional>
 
 namespace motion {
 
@@ -9,5 +10,9 @@ namespace motion {
 /// rotations by slerp and translations by lerp between the two nearest source frames. The
 /// last frame is the last sample at or before the clip's last frame time.
 clip resample(const clip& c, double fps);
+
+/// The clip at the rate `fps` asks for: itself when fps is empty or already its rate (within
+/// 1e-6), resampled otherwise. This is the rule by which the metric scores clips.
+clip at_rate(const clip& c, std::optional<double> fps);
 
 }  // namespace motion

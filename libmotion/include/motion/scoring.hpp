@@ -28,10 +28,13 @@ struct scoring_options {
     int tile_size = 64;  ///< frames per side of a tile's core
     int threads = 0;     ///< 0: all cores
     int halo = 0;        ///< frames of overlap scored around each core
+    /// Call the visitor from the worker threads at once: for visitors that do real work per tile
+    /// and lock only around what they share.
+    bool concurrent_visits = false;
 };
 
-/// Called once per tile, in no fixed order, one call at a time (calls are serialized, so the
-/// visitor needs no locking). The tile's scores live only during the call.
+/// Called once per tile, in no fixed order, one call at a time unless concurrent_visits is set.
+/// The tile's scores live only during the call.
 using tile_visitor = std::function<void(const score_tile&)>;
 
 /// Scores every frame of `a` against every frame of `b`. Both must come from make_features with
@@ -44,6 +47,9 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
 
 /// All scores as an a.frames x b.frames matrix (row i: frame i of A).
 Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b, const scoring_options& options = {});
+
+/// Scores of frames [i0, i1) of A against frames [j0, j1) of B, on the calling thread.
+Eigen::MatrixXf score_block(const frame_features& a, const frame_features& b, int i0, int i1, int j0, int j1);
 
 /// Checks that two clips' features can be scored against each other; throws input_error if not.
 void check_comparable(const frame_features& a, const frame_features& b);
