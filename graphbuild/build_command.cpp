@@ -1,14 +1,18 @@
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <atomic>
+#include <functional>
 #include <map>
-#include <motion/alignment.hpp>
+#include <mutex>
+#include <thread>
 #include <motion/atomic_file.hpp>
 #include <motion/bvh.hpp>
 #include <motion/input_error.hpp>
 #include <motion/scoring.hpp>
-#include <motion/timewarp.hpp>
 #include <motion/transitions.hpp>
 
 #include "commands.hpp"
@@ -52,19 +56,27 @@ void check_one_skeleton(const std::vector<motion::clip>& clips) {
     }
 }
 
-/// The alignment and the least-cost blending curve through the blend windows of a candidate.
-graph_transition describe(const motion::frame_features& a, const motion::frame_features& b,
-                          const motion::transition_candidate& c, int half, int slope_limit) {
-    graph_transition t;
-    t.candidate = c;
-    t.alignment = motion::align_frames(a, b, c.from_frame, c.to_frame);
-    t.blend_frames = 2 * half + 1;
-    const Eigen::MatrixXf grid = motion::score_block(a, b, c.from_frame - half, c.from_frame + half + 1, c.to_frame - half,
-                                                     c.to_frame + half + 1);
-    const motion::blending_curve local = motion::best_blending_curve(grid, slope_limit);
-    for (const auto& [p, q] : local) t.curve.emplace_back(c.from_frame - half + p, c.to_frame - half + q);
-    t.curve_cost = motion::curve_cost(grid, local) / static_cast<double>(local.size());
-    return t;
+/// Calls work(n) for n in [0, count) on `threads` threads (0: all cores), each n once.
+void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
+    const int pool_size = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failing;
+    const auto run = [&] {
+        try {
+            for (std::size_t n = next++; n < count; n = next++) work(n);
+        } catch (...) {
+            const std::lock_guard lock(failing);
+            failure = std::current_exception();
+            next = count;
+        }
+    };
+    {
+        std::vector<std::jthread> pool;
+        for (int t = 1; t < pool_size; ++t) pool.emplace_back(run);
+        run();
+    }
+    if (failure) std::rethrow_exception(failure);
 }
 
 void write_heatmaps(const std::filesystem::path& folder, const std::vector<motion::frame_features>& features,
@@ -149,9 +161,11 @@ void add_build_command(CLI::App& app) {
         progress.finish();
         const double scoring_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-        std::vector<graph_transition> transitions;
-        for (const auto& c : search.candidates)
-            transitions.push_back(describe(features[c.from_clip], features[c.to_clip], c, half, opts->slope_limit));
+        std::vector<graph_transition> transitions(search.candidates.size());
+        parallel_for(transitions.size(), opts->threads, [&](std::size_t n) {
+            const auto& c = search.candidates[n];
+            transitions[n] = describe_transition(features[c.from_clip], features[c.to_clip], c, half, opts->slope_limit);
+        });
         std::vector<int> frames;
         for (const auto& f : features) frames.push_back(f.frames);
         doc.graph = make_motion_graph(frames, std::move(transitions));
@@ -161,25 +175,28 @@ void add_build_command(CLI::App& app) {
                         opts->cap,           search.pairs_scored,
                         search.minima_found};
 
-        const std::string text = to_json(doc);
         if (opts->out.empty())
-            std::cout << text;
+            write_json(doc, std::cout);
         else
-            motion::write_file_atomically(opts->out, [&](std::ostream& out) { out << text; });
+            motion::write_file_atomically(opts->out, [&](std::ostream& out) { write_json(doc, out); });
         if (!opts->dot.empty()) motion::write_file_atomically(opts->dot, [&](std::ostream& out) { write_dot(doc, out); });
         if (!opts->heatmaps.empty())
             write_heatmaps(opts->heatmaps, features, search, doc.graph, opts->threads);
         if (!opts->quiet) {
             const auto& p = doc.pruning;
+            rusage usage{};
+            getrusage(RUSAGE_SELF, &usage);
             std::fprintf(stderr,
                          "%zu clips; %.3g frame pairs scored in %.1f s (%.3g pairs/s); %llu local minima, threshold %.4g; "
                          "%zu transitions, %d kept in the largest of %d strongly connected components (%lld of %lld frames "
-                         "kept)\n",
+                         "kept); %.1f s in all, peak memory %.0f MiB\n",
                          clips.size(), static_cast<double>(search.pairs_scored), scoring_seconds,
                          static_cast<double>(search.pairs_scored) / scoring_seconds,
                          static_cast<unsigned long long>(search.minima_found), search.threshold, search.candidates.size(),
                          p.transitions_kept, p.components, static_cast<long long>(p.frames_kept),
-                         static_cast<long long>(p.frames_kept + p.frames_lost));
+                         static_cast<long long>(p.frames_kept + p.frames_lost),
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                         static_cast<double>(usage.ru_maxrss) / 1024);
         }
     });
 }

@@ -15,59 +15,81 @@ json frame_ref(int clip, int frame) { return {{"clip", clip}, {"frame", frame}};
 
 }  // namespace
 
-std::string to_json(const graph_document& doc) {
-    json j;
-    j["format"] = "motiongraph-graph/1";
-    j["metric"] = json::parse(motion::metric_to_json(doc.metric));
-    j["clips"] = json::array();
+/// Writes `"key":[...]` with one element per item, each made by `element`.
+template <class Items, class Make>
+void write_array(std::ostream& out, const char* key, const Items& items, const Make& element) {
+    out << ",\"" << key << "\":[";
+    bool first = true;
+    for (const auto& item : items) {
+        if (!first) out << ',';
+        first = false;
+        out << element(item).dump();
+    }
+    out << ']';
+}
+
+void write_json(const graph_document& doc, std::ostream& out) {
+    json head;
+    head["format"] = "motiongraph-graph/1";
+    head["metric"] = json::parse(motion::metric_to_json(doc.metric));
+    head["clips"] = json::array();
     for (const auto& c : doc.clips)
-        j["clips"].push_back({{"name", c.name}, {"source", c.source}, {"frames", c.frames}, {"frame_time", c.frame_time}});
+        head["clips"].push_back({{"name", c.name}, {"source", c.source}, {"frames", c.frames}, {"frame_time", c.frame_time}});
     const auto& s = doc.settings;
-    j["settings"] = {{"threshold", s.threshold},
-                     {"percentile", s.percentile ? json(*s.percentile) : json(nullptr)},
-                     {"radius", s.radius},
-                     {"slope_limit", s.slope_limit},
-                     {"cap_per_pair", s.cap_per_pair ? json(*s.cap_per_pair) : json(nullptr)},
-                     {"pairs_scored", s.pairs_scored},
-                     {"minima_found", s.minima_found}};
+    head["settings"] = {{"threshold", s.threshold},
+                        {"percentile", s.percentile ? json(*s.percentile) : json(nullptr)},
+                        {"radius", s.radius},
+                        {"slope_limit", s.slope_limit},
+                        {"cap_per_pair", s.cap_per_pair ? json(*s.cap_per_pair) : json(nullptr)},
+                        {"pairs_scored", s.pairs_scored},
+                        {"minima_found", s.minima_found}};
+    std::string text = head.dump();
+    text.pop_back();  // the closing brace: the big arrays follow
+    out << text;
+
     const auto& g = doc.graph;
-    j["nodes"] = json::array();
-    for (std::size_t n = 0; n < g.nodes.size(); ++n)
-        j["nodes"].push_back({{"id", n}, {"clip", g.nodes[n].clip}, {"frame", g.nodes[n].frame}});
-    j["edges"] = json::array();
-    for (const auto& e : g.edges) {
+    int id = 0;
+    write_array(out, "nodes", g.nodes, [&](const graph_node& n) {
+        return json{{"id", id++}, {"clip", n.clip}, {"frame", n.frame}};
+    });
+    write_array(out, "edges", g.edges, [&](const graph_edge& e) {
         json edge{{"from", e.from}, {"to", e.to}, {"kind", e.kind == edge_kind::clip ? "clip" : "transition"}, {"cost", e.cost}};
         if (e.kind == edge_kind::clip)
             edge["frames"] = g.nodes[e.to].frame - g.nodes[e.from].frame;
         else
             edge["transition"] = e.transition;
-        j["edges"].push_back(std::move(edge));
-    }
-    j["transitions"] = json::array();
-    for (const auto& t : g.transitions) {
+        return edge;
+    });
+    write_array(out, "transitions", g.transitions, [](const graph_transition& t) {
         const auto& c = t.candidate;
         json curve = json::array();
         for (const auto& [a, b] : t.curve) curve.push_back({a, b});
-        j["transitions"].push_back({{"from", frame_ref(c.from_clip, c.from_frame)},
-                                    {"to", frame_ref(c.to_clip, c.to_frame)},
-                                    {"cost", c.score},
-                                    {"curve_cost", t.curve_cost},
-                                    {"alignment", {{"theta", t.alignment.theta}, {"x0", t.alignment.x0}, {"z0", t.alignment.z0}}},
-                                    {"blend_frames", t.blend_frames},
-                                    {"leave_frame", t.leave_frame()},
-                                    {"arrive_frame", t.arrive_frame()},
-                                    {"curve", std::move(curve)}});
-    }
+        return json{{"from", frame_ref(c.from_clip, c.from_frame)},
+                    {"to", frame_ref(c.to_clip, c.to_frame)},
+                    {"cost", c.score},
+                    {"curve_cost", t.curve_cost},
+                    {"alignment", {{"theta", t.alignment.theta}, {"x0", t.alignment.x0}, {"z0", t.alignment.z0}}},
+                    {"blend_frames", t.blend_frames},
+                    {"leave_frame", t.leave_frame()},
+                    {"arrive_frame", t.arrive_frame()},
+                    {"curve", std::move(curve)}};
+    });
     const auto& p = doc.pruning;
-    j["pruning"] = {{"rule", "kept the largest strongly connected component, so that no walk gets stuck"},
-                    {"components", p.components},
-                    {"nodes_kept", p.nodes_kept},
-                    {"nodes_lost", p.nodes_lost},
-                    {"transitions_kept", p.transitions_kept},
-                    {"transitions_lost", p.transitions_lost},
-                    {"frames_kept", p.frames_kept},
-                    {"frames_lost", p.frames_lost}};
-    return j.dump() + "\n";
+    const json pruning{{"rule", "kept the largest strongly connected component, so that no walk gets stuck"},
+                       {"components", p.components},
+                       {"nodes_kept", p.nodes_kept},
+                       {"nodes_lost", p.nodes_lost},
+                       {"transitions_kept", p.transitions_kept},
+                       {"transitions_lost", p.transitions_lost},
+                       {"frames_kept", p.frames_kept},
+                       {"frames_lost", p.frames_lost}};
+    out << ",\"pruning\":" << pruning.dump() << "}\n";
+}
+
+std::string to_json(const graph_document& doc) {
+    std::ostringstream out;
+    write_json(doc, out);
+    return out.str();
 }
 
 graph_document load_graph_json(const std::filesystem::path& path) {
@@ -83,6 +105,17 @@ graph_document load_graph_json(const std::filesystem::path& path) {
         doc.metric = motion::parse_metric(j.at("metric").dump(), path.string() + " (metric)");
         for (const auto& c : j.at("clips"))
             doc.clips.push_back({c.at("name"), c.at("source"), c.at("frames"), c.at("frame_time")});
+        const json& s = j.at("settings");
+        doc.settings = {s.at("threshold"),
+                        s.at("percentile").is_null() ? std::nullopt : std::optional<double>(s.at("percentile")),
+                        s.at("radius"),
+                        s.at("slope_limit"),
+                        s.at("cap_per_pair").is_null() ? std::nullopt : std::optional<int>(s.at("cap_per_pair")),
+                        s.at("pairs_scored"),
+                        s.at("minima_found")};
+        const json& p = j.at("pruning");
+        doc.pruning = {p.at("components"),       p.at("nodes_kept"),  p.at("nodes_lost"), p.at("transitions_kept"),
+                       p.at("transitions_lost"), p.at("frames_kept"), p.at("frames_lost")};
         for (const auto& n : j.at("nodes")) doc.graph.nodes.push_back({n.at("clip"), n.at("frame")});
         for (const auto& e : j.at("edges")) {
             graph_edge edge{e.at("from"), e.at("to"), e.at("kind") == "clip" ? edge_kind::clip : edge_kind::transition,

@@ -37,7 +37,10 @@ struct graph_document {
     pruning_summary pruning;
 };
 
-/// The graph as JSON text: same document, same bytes.
+/// Writes the graph as JSON, one element at a time (no whole document in memory): same
+/// document, same bytes.
+void write_json(const graph_document& doc, std::ostream& out);
+/// The same as a string.
 std::string to_json(const graph_document& doc);
 
 /// Reads a graph JSON written by to_json. Throws motion::input_error naming the file and field.

@@ -4,9 +4,24 @@
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/strong_components.hpp>
 #include <map>
+#include <motion/scoring.hpp>
 #include <tuple>
 
 namespace graphbuild {
+
+graph_transition describe_transition(const motion::frame_features& a, const motion::frame_features& b,
+                          const motion::transition_candidate& c, int half, int slope_limit) {
+    graph_transition t;
+    t.candidate = c;
+    t.alignment = motion::align_frames(a, b, c.from_frame, c.to_frame);
+    t.blend_frames = 2 * half + 1;
+    const Eigen::MatrixXf grid = motion::score_block(a, b, c.from_frame - half, c.from_frame + half + 1, c.to_frame - half,
+                                                     c.to_frame + half + 1);
+    const motion::blending_curve local = motion::best_blending_curve(grid, slope_limit);
+    for (const auto& [p, q] : local) t.curve.emplace_back(c.from_frame - half + p, c.to_frame - half + q);
+    t.curve_cost = motion::curve_cost(grid, local) / static_cast<double>(local.size());
+    return t;
+}
 
 motion_graph make_motion_graph(const std::vector<int>& clip_frames, std::vector<graph_transition> transitions) {
     motion_graph g;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <motion/alignment.hpp>
+#include <motion/features.hpp>
 #include <motion/timewarp.hpp>
 #include <motion/transitions.hpp>
 #include <vector>
@@ -49,6 +50,11 @@ struct motion_graph {
     std::vector<graph_edge> edges;  ///< clip pieces in node order, then transitions in their order
     std::vector<graph_transition> transitions;
 };
+
+/// The transition for a candidate: the alignment of its centre pair and the least-cost blending
+/// curve (within the slope limit) through the scores of its blend windows, 2 half + 1 frames each.
+graph_transition describe_transition(const motion::frame_features& a, const motion::frame_features& b,
+                                     const motion::transition_candidate& c, int half, int slope_limit);
 
 /// Nodes at every clip's first and last frame and wherever a transition leaves or arrives; a clip
 /// edge between consecutive nodes of each clip; an edge per transition.

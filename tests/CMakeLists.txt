@@ -13,9 +13,12 @@ add_executable(unit_tests
   metric_test.cpp
   resample_test.cpp
   scoring_test.cpp
+  timewarp_test.cpp
+  transitions_test.cpp
+  graph_test.cpp
   walkgen_test.cpp
 )
-target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen motion_warnings)
+target_link_libraries(unit_tests PRIVATE test_main motion::motion graphbuild_core walkgen motion_warnings)
 target_compile_definitions(unit_tests PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}"
                            MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
 

@@ -10,9 +10,7 @@ std::vector<grid_minimum> local_minima(const score_tile& tile, int radius) {
             bool minimum = true;
             for (int r = std::max(tile.row_begin, i - radius); minimum && r <= std::min(tile.row_end - 1, i + radius); ++r)
                 for (int c = std::max(tile.col_begin, j - radius); c <= std::min(tile.col_end - 1, j + radius); ++c) {
-                    const float other = tile.at(r, c);
-                    const bool before = r < i || (r == i && c < j);
-                    if (other < value || (before && other == value)) {
+                    if (tile.at(r, c) < value) {
                         minimum = false;
                         break;
                     }

@@ -10,24 +10,32 @@
 namespace motion {
 namespace {
 
-// Columns are scored in blocks of a fixed `block_columns`, so every temporary of the row kernels
-// is a fixed-size array on the stack that Eigen unrolls into whole vectors. A block may run past
-// the last frame into the tracks' zero padding; those columns are computed and dropped.
-constexpr int block_columns = 64;
-static_assert(block_columns <= track_padding);
-using array = Eigen::Array<float, block_columns, 1>;
-using const_segment = Eigen::Map<const array>;
+// Columns are scored in blocks of a fixed width, so every temporary of the row kernels is a
+// fixed-size array on the stack that Eigen unrolls into whole vectors. A block may run past the
+// last frame into the tracks' zero padding; those columns are computed and dropped. Tiles use
+// wide blocks; the small grids of blending curves narrow ones, to waste less.
+constexpr int wide_block = 64;
+constexpr int narrow_block = 16;
+static_assert(wide_block <= track_padding && narrow_block <= track_padding);
+template <int width>
+using block = Eigen::Array<float, width, 1>;
 
-/// Frames [begin, begin + block_columns) of row `row` of a track matrix.
-const_segment segment(const track_matrix& m, int row, int begin) {
-    return const_segment(m.data() + static_cast<std::ptrdiff_t>(row) * m.cols() + begin);
+/// Frames [begin, begin + width) of row `row` of a track matrix.
+template <int width>
+Eigen::Map<const block<width>> segment(const track_matrix& m, int row, int begin) {
+    return Eigen::Map<const block<width>>(m.data() + static_cast<std::ptrdiff_t>(row) * m.cols() + begin);
 }
 
 /// asin for arguments in [0, 1], vectorized (the Cephes asinf polynomial, relative error ~1e-7).
-array asin_unit(const array& a) {
+template <int width>
+block<width> asin_unit(const Eigen::Array<float, width, 1>& a) {
+    using array = block<width>;
     const auto polynomial = [](const array& z, const array& x) {
-        return ((((4.2163199048e-2f * z + 2.4181311049e-2f) * z + 4.5470025998e-2f) * z + 7.4953002686e-2f) * z +
-                1.6666752422e-1f) * z * x + x;
+        return ((((4.2163199048e-2f * z + 2.4181311049e-2f) * z + 4.5470025998e-2f) * z + 7.4953002686e-2f) *
+                    z +
+                1.6666752422e-1f) *
+                   z * x +
+               x;
     };
     const auto big = a > 0.5f;
     // Arguments above 0.5 (rotations over 120 degrees) are rare: skip their branch when none is.
@@ -38,52 +46,72 @@ array asin_unit(const array& a) {
 }
 
 /// acc += weight * F(x) for differences x >= 0.
-void add_measured(array& acc, float weight, const array& x, const measure& f) {
+template <int width>
+void add_measured(Eigen::Array<float, width, 1>& acc, float weight, const Eigen::Array<float, width, 1>& x,
+                  const measure& f) {
     switch (f.kind) {
-        case measure_kind::square: acc += weight * x.square(); break;
-        case measure_kind::abs: acc += weight * x; break;
+        case measure_kind::square:
+            acc += weight * x.square();
+            break;
+        case measure_kind::abs:
+            acc += weight * x;
+            break;
         case measure_kind::sigmoid:
             acc += weight / (1.0f + (static_cast<float>(-f.s) * (x - static_cast<float>(f.c))).exp());
             break;
-        case measure_kind::power: acc += weight * (static_cast<float>(f.n) * x.log()).exp(); break;  // log 0 = -inf: 0
+        case measure_kind::power:
+            acc += weight * (static_cast<float>(f.n) * x.log()).exp();
+            break;  // log 0 = -inf: 0
     }
 }
 
 /// acc += weight * F(sqrt(squared)), skipping the square root where F does not need it. Takes
 /// an expression, so a point's distance computation fuses into one loop, evaluated once here.
-template <class X>
-void add_measured_squared(array& acc, float weight, const Eigen::ArrayBase<X>& squared_expression, const measure& f) {
-    const array squared = squared_expression;
+template <int width, class X>
+void add_measured_squared(Eigen::Array<float, width, 1>& acc, float weight,
+                          const Eigen::ArrayBase<X>& squared_expression, const measure& f) {
+    const block<width> squared = squared_expression;
     switch (f.kind) {
-        case measure_kind::square: acc += weight * squared; break;
-        case measure_kind::power: acc += weight * (static_cast<float>(0.5 * f.n) * squared.log()).exp(); break;
-        default: add_measured(acc, weight, squared.sqrt(), f);
+        case measure_kind::square:
+            acc += weight * squared;
+            break;
+        case measure_kind::power:
+            acc += weight * (static_cast<float>(0.5 * f.n) * squared.log()).exp();
+            break;
+        default:
+            add_measured(acc, weight, block<width>(squared.sqrt()), f);
     }
 }
 
 /// The angle 2 acos(|q . q'|) between unit quaternions, computed as 4 asin(|q - q'| / 2) with q'
 /// on q's side (the nearer of q' and -q'): accurate for small angles, where the acos form loses
 /// half its digits in float.
-template <class W, class X, class Y, class Z>
-array rotation_angle(float aw, float ax, float ay, float az, const Eigen::ArrayBase<W>& bw, const Eigen::ArrayBase<X>& bx,
-                     const Eigen::ArrayBase<Y>& by, const Eigen::ArrayBase<Z>& bz) {
+template <int width, class W, class X, class Y, class Z>
+block<width> rotation_angle(float aw, float ax, float ay, float az, const Eigen::ArrayBase<W>& bw,
+                            const Eigen::ArrayBase<X>& bx, const Eigen::ArrayBase<Y>& by,
+                            const Eigen::ArrayBase<Z>& bz) {
     const auto chord_to = [&](float side) {
-        return (aw - side * bw).square() + (ax - side * bx).square() + (ay - side * by).square() + (az - side * bz).square();
+        return (aw - side * bw).square() + (ax - side * bx).square() + (ay - side * by).square() +
+               (az - side * bz).square();
     };
-    const array half_chord = (0.5f * chord_to(1.0f).min(chord_to(-1.0f)).sqrt()).min(1.0f);
+    const block<width> half_chord = (0.5f * chord_to(1.0f).min(chord_to(-1.0f)).sqrt()).min(1.0f);
     return 4.0f * asin_unit(half_chord);
 }
 
 /// Per-row alignment of B onto A for the tile's columns: cos, sin, translation, and the cos and
 /// sin of half the yaw (for turning B's pelvis rotation).
+template <int width>
 struct row_alignment {
-    array cos, sin, x0, z0, half_cos, half_sin;
+    block<width> cos, sin, x0, z0, half_cos, half_sin;
 };
 
 using prefix_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+template <int block_columns>
 class tile_kernel {
-public:
+    using array = block<block_columns>;
+
+  public:
     tile_kernel(const frame_features& a, const frame_features& b) : a_(a), b_(b), h_(a.window_half) {}
 
     /// Scores rows [i0, i1) x columns [j0, j1) into `out`, row-major.
@@ -104,7 +132,7 @@ public:
             }
     }
 
-private:
+  private:
     /// Per frame pair of the tile and its window halo: sum_k w (x x' + z z') and sum_k w (x z' - x' z),
     /// as matrix products, then summed along diagonals so any window's sum is two look-ups. Row
     /// and column 0 of the prefix matrices are zeros, so a sum from the halo's first frame needs
@@ -196,12 +224,12 @@ private:
         const wide cos = turned.select(denominator / radius, 1.0);
         const wide sin = turned.select(numerator / radius, 0.0);
         const wide half_cos = (0.5 * (1 + cos)).max(0.0).sqrt();
-        align_.cos = cos.cast<float>();
-        align_.sin = sin.cast<float>();
-        align_.x0 = ((x - xb * cos - zb * sin) / w).cast<float>();
-        align_.z0 = ((z + xb * sin - zb * cos) / w).cast<float>();
-        align_.half_cos = half_cos.cast<float>();
-        align_.half_sin = (half_cos > 1e-6).select(sin / (2 * half_cos), 1.0).cast<float>();
+        align_.cos = cos.template cast<float>();
+        align_.sin = sin.template cast<float>();
+        align_.x0 = ((x - xb * cos - zb * sin) / w).template cast<float>();
+        align_.z0 = ((z + xb * sin - zb * cos) / w).template cast<float>();
+        align_.half_cos = half_cos.template cast<float>();
+        align_.half_sin = (half_cos > 1e-6).select(sin / (2 * half_cos), 1.0).template cast<float>();
     }
 
     void add_positions(array& acc, int i, int j0) {
@@ -210,10 +238,12 @@ private:
         const measure& f = a_.scoring_metric.measure_of(term_kind::positions);
         for (std::size_t p = 0; p < pa.points.size(); ++p) {
             const int k = static_cast<int>(p);
-            const auto bx = segment(pb.x, k, j0), by = segment(pb.y, k, j0), bz = segment(pb.z, k, j0);
+            const auto bx = segment<block_columns>(pb.x, k, j0), by = segment<block_columns>(pb.y, k, j0),
+                       bz = segment<block_columns>(pb.z, k, j0);
             const auto dx = pa.x(k, i) - (align_.cos * bx + align_.sin * bz + align_.x0);
             const auto dz = pa.z(k, i) - (align_.cos * bz - align_.sin * bx + align_.z0);
-            add_measured_squared(acc, pa.weights[p], dx.square() + (pa.y(k, i) - by).square() + dz.square(), f);
+            add_measured_squared(acc, pa.weights[p], dx.square() + (pa.y(k, i) - by).square() + dz.square(),
+                                 f);
         }
     }
 
@@ -223,10 +253,12 @@ private:
         const measure& f = a_.scoring_metric.measure_of(term_kind::velocities);
         for (std::size_t p = 0; p < va.points.size(); ++p) {
             const int k = static_cast<int>(p);
-            const auto bx = segment(vb.x, k, j0), by = segment(vb.y, k, j0), bz = segment(vb.z, k, j0);
+            const auto bx = segment<block_columns>(vb.x, k, j0), by = segment<block_columns>(vb.y, k, j0),
+                       bz = segment<block_columns>(vb.z, k, j0);
             const auto dx = va.x(k, i) - (align_.cos * bx + align_.sin * bz);
             const auto dz = va.z(k, i) - (align_.cos * bz - align_.sin * bx);
-            add_measured_squared(acc, va.weights[p], dx.square() + (va.y(k, i) - by).square() + dz.square(), f);
+            add_measured_squared(acc, va.weights[p], dx.square() + (va.y(k, i) - by).square() + dz.square(),
+                                 f);
         }
     }
 
@@ -235,22 +267,28 @@ private:
         if (a_.pelvis_weight > 0) {
             // B's pelvis turned by the yaw: q_y(theta) * q_B, with q_y = (cos theta/2, 0, sin theta/2, 0).
             const auto& qa = a_.pelvis_rotation;
-            const auto bw = segment(b_.pelvis_rotation, 0, j0), bx = segment(b_.pelvis_rotation, 1, j0);
-            const auto by = segment(b_.pelvis_rotation, 2, j0), bz = segment(b_.pelvis_rotation, 3, j0);
+            const auto bw = segment<block_columns>(b_.pelvis_rotation, 0, j0),
+                       bx = segment<block_columns>(b_.pelvis_rotation, 1, j0);
+            const auto by = segment<block_columns>(b_.pelvis_rotation, 2, j0),
+                       bz = segment<block_columns>(b_.pelvis_rotation, 3, j0);
             const array& ch = align_.half_cos;
             const array& sh = align_.half_sin;
             const array turned_w = ch * bw - sh * by, turned_x = ch * bx + sh * bz;
             const array turned_y = ch * by + sh * bw, turned_z = ch * bz - sh * bx;
             add_measured(acc, a_.pelvis_weight,
-                         rotation_angle(qa(0, i), qa(1, i), qa(2, i), qa(3, i), turned_w, turned_x, turned_y, turned_z), f);
+                         rotation_angle<block_columns>(qa(0, i), qa(1, i), qa(2, i), qa(3, i), turned_w,
+                                                       turned_x, turned_y, turned_z),
+                         f);
         }
         const weighted_rotations& ra = a_.local_rotations;
         const weighted_rotations& rb = b_.local_rotations;
         for (std::size_t p = 0; p < ra.joints.size(); ++p) {
             const int k = static_cast<int>(p);
             add_measured(acc, ra.weights[p],
-                         rotation_angle(ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i), segment(rb.w, k, j0),
-                                        segment(rb.x, k, j0), segment(rb.y, k, j0), segment(rb.z, k, j0)),
+                         rotation_angle<block_columns>(
+                             ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i),
+                             segment<block_columns>(rb.w, k, j0), segment<block_columns>(rb.x, k, j0),
+                             segment<block_columns>(rb.y, k, j0), segment<block_columns>(rb.z, k, j0)),
                          f);
         }
     }
@@ -260,21 +298,23 @@ private:
     const int h_;
     int row0_ = 0, col0_ = 0;
     prefix_matrix dot_, cross_;
-    row_alignment align_;
+    row_alignment<block_columns> align_;
 };
 
 }  // namespace
 
 void check_comparable(const frame_features& a, const frame_features& b) {
     if (a.point_names != b.point_names)
-        throw input_error(b.name, "its skeleton differs from " + a.name + "'s; clips of different skeletons cannot be compared");
+        throw input_error(b.name, "its skeleton differs from " + a.name +
+                                      "'s; clips of different skeletons cannot be compared");
     if (a.pelvis != b.pelvis)
-        throw input_error(b.name, "its pelvis (" + b.point_names[b.pelvis] + ") differs from " + a.name + "'s (" +
-                                      a.point_names[a.pelvis] + ")");
+        throw input_error(b.name, "its pelvis (" + b.point_names[b.pelvis] + ") differs from " + a.name +
+                                      "'s (" + a.point_names[a.pelvis] + ")");
     if (std::abs(a.frame_time - b.frame_time) > 1e-6 * a.frame_time)
         throw input_error(b.name, "its frame rate differs from " + a.name +
                                       "'s; set the metric's fps to score clips of different rates");
-    if (metric_to_json(a.scoring_metric) != metric_to_json(b.scoring_metric) || a.window_half != b.window_half)
+    if (metric_to_json(a.scoring_metric) != metric_to_json(b.scoring_metric) ||
+        a.window_half != b.window_half)
         throw input_error(b.name, "its features were built for another metric than " + a.name + "'s");
 }
 
@@ -286,13 +326,14 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
     const int tile_rows = (a.frames + size - 1) / size;
     const int tile_cols = (b.frames + size - 1) / size;
     const int tiles = tile_rows * tile_cols;
-    const int threads = std::clamp(options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()), 1,
-                                   std::max(1, tiles));
+    const int threads = std::clamp(
+        options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()), 1,
+        std::max(1, tiles));
     std::atomic<int> next{0};
     std::mutex visiting;
     std::exception_ptr failure;
     auto work = [&] {
-        tile_kernel kernel(a, b);
+        tile_kernel<wide_block> kernel(a, b);
         std::vector<float> scores;
         for (int t = next++; t < tiles; t = next++) {
             try {
@@ -328,14 +369,20 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
     if (failure) std::rethrow_exception(failure);
 }
 
-Eigen::MatrixXf score_block(const frame_features& a, const frame_features& b, int i0, int i1, int j0, int j1) {
+Eigen::MatrixXf score_block(const frame_features& a, const frame_features& b, int i0, int i1, int j0,
+                            int j1) {
     check_comparable(a, b);
     std::vector<float> scores;
-    tile_kernel(a, b).run(i0, i1, j0, j1, scores);
-    return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(scores.data(), i1 - i0, j1 - j0);
+    if (j1 - j0 <= narrow_block)
+        tile_kernel<narrow_block>(a, b).run(i0, i1, j0, j1, scores);
+    else
+        tile_kernel<wide_block>(a, b).run(i0, i1, j0, j1, scores);
+    return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        scores.data(), i1 - i0, j1 - j0);
 }
 
-Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b, const scoring_options& options) {
+Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b,
+                             const scoring_options& options) {
     Eigen::MatrixXf scores(a.frames, b.frames);
     score_tiles(a, b, options, [&](const score_tile& tile) {
         for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)

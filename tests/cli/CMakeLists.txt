@@ -7,9 +7,9 @@ file(WRITE ${work}/bad_frame.bvh
   "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n End Site\n {\n  OFFSET 0 1 0\n }\n}\n"
   "MOTION\nFrames: 2\nFrame Time: 0.1\n0 0 0\n0 0\n")
 
-# cli_test(NAME EXIT code ARGS args... [STDERR text] [STDOUT regex] [NO_FILE path] [FILE path regex])
+# cli_test(NAME EXIT code ARGS args... [STDERR text] [STDOUT regex] [NO_FILE path] [FILE path regex] [NEEDS fixtures])
 function(cli_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 T "" "EXIT;STDERR;STDOUT;NO_FILE" "ARGS;FILE")
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "EXIT;STDERR;STDOUT;NO_FILE;NEEDS" "ARGS;FILE")
   set(defs -DEXPECT_EXIT=${T_EXIT})
   if(DEFINED T_STDERR)
     string(REPLACE ";" "^^" stderr_arg "${T_STDERR}")
@@ -29,6 +29,9 @@ function(cli_test name)
   string(REPLACE ";" "^^" command "$<TARGET_FILE:graphbuild>;${T_ARGS}")
   add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command}" ${defs}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
+  if(DEFINED T_NEEDS)
+    set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED "${T_NEEDS}")
+  endif()
 endfunction()
 
 set(bandai ${data}/walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh)
@@ -69,3 +72,36 @@ cli_test(matrix_skeletons EXIT 1 ARGS matrix ${bandai} ${data}/cmu/131_01.bvh
          STDERR "graphbuild: error: 131_01: its skeleton differs from dataset-1_walk_active_001's; clips of different skeletons cannot be compared")
 cli_test(matrix_unwritable EXIT 1 ARGS matrix ${bandai} --csv ${work}/no/such/dir/m.csv
          STDERR "graphbuild: error: ${work}/no/such/dir/m.csv: cannot open for writing")
+
+# The graph builder on the project's own demo walks.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME cli.make_demo_walks COMMAND make_walks ${work}/demo --seconds 4)
+set_tests_properties(cli.make_demo_walks PROPERTIES FIXTURES_SETUP demo_walks)
+cli_test(build_demo EXIT 0 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/graph.json --dot ${work}/graph.dot --threads 2
+         --heatmaps ${work}/heatmaps FILE ${work}/graph.dot "^digraph motion_graph")
+set_tests_properties(cli.build_demo PROPERTIES FIXTURES_SETUP demo_graph)
+cli_test(build_demo_one_thread EXIT 0 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/graph_1.json --threads 1 --quiet
+         STDERR "")
+set_tests_properties(cli.build_demo_one_thread PROPERTIES FIXTURES_SETUP demo_graph)
+add_test(NAME cli.build_same_bytes_any_threads COMMAND ${CMAKE_COMMAND} -E compare_files ${work}/graph.json ${work}/graph_1.json)
+set_tests_properties(cli.build_same_bytes_any_threads PROPERTIES FIXTURES_REQUIRED demo_graph)
+add_test(NAME cli.graph_json_matches_schema
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${PROJECT_SOURCE_DIR}/docs/graph.schema.json
+                 ${work}/graph.json)
+set_tests_properties(cli.graph_json_matches_schema PROPERTIES FIXTURES_REQUIRED demo_graph)
+# The validator itself must reject what breaks the schema.
+file(WRITE ${work}/not_a_graph.json "{\"format\": \"motiongraph-graph/1\", \"nodes\": [{\"id\": -1}]}")
+add_test(NAME cli.schema_rejects_a_bad_graph
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${PROJECT_SOURCE_DIR}/docs/graph.schema.json
+                 ${work}/not_a_graph.json)
+set_tests_properties(cli.schema_rejects_a_bad_graph PROPERTIES WILL_FAIL TRUE)
+cli_test(synth_demo EXIT 0 NEEDS demo_graph ARGS synth ${work}/graph.json --seconds 5 --seed 4 --out ${work}/walk.bvh)
+set_tests_properties(cli.synth_demo PROPERTIES FIXTURES_SETUP demo_walk)
+cli_test(synth_reads_back EXIT 0 NEEDS demo_walk ARGS info --json ${work}/walk.bvh STDOUT "\"frames\": 150,")
+cli_test(synth_bad_graph EXIT 1 ARGS synth ${work}/not_a_graph.json --seconds 1 --out ${work}/never.bvh NO_FILE ${work}/never.bvh
+         STDERR "graphbuild: error: ${work}/not_a_graph.json: not a graph JSON: [json.exception.out_of_range.403] key 'metric' not found")
+cli_test(build_mixed_skeletons EXIT 1 ARGS build ${bandai} ${data}/cmu/131_01.bvh --out ${work}/never.json NO_FILE ${work}/never.json
+         STDERR "graphbuild: error: ${data}/cmu/131_01.bvh: its skeleton differs from ${bandai}'s; a motion graph needs clips of one skeleton")
+file(MAKE_DIRECTORY ${work}/empty)
+cli_test(build_empty_folder EXIT 1 ARGS build ${work}/empty STDERR "graphbuild: error: ${work}/empty: no .bvh files in this folder")
+cli_test(build_missing_file EXIT 1 ARGS build ${work}/missing.bvh STDERR "graphbuild: error: ${work}/missing.bvh: cannot open file")

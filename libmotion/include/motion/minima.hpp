@@ -13,8 +13,8 @@ struct grid_minimum {
 };
 
 /// The local minima among the tile's core pairs: pairs no larger than any pair within `radius`
-/// rows and columns (a (2 radius + 1)^2 neighbourhood, clipped to the grid), and strictly smaller
-/// than those that come before them in row-major order, so a flat valley gives one minimum.
+/// rows and columns (a (2 radius + 1)^2 neighbourhood, clipped to the grid). Every pair of a flat
+/// valley counts: two copies of a clip have a minimum at every pair of equal frames.
 /// The tile's halo must be at least `radius` wherever the grid goes on. Row-major order.
 std::vector<grid_minimum> local_minima(const score_tile& tile, int radius);
 

@@ -1,0 +1,142 @@
+// Transition candidates, blends and the placed poses they are made of.
+
+#include <catch2/catch.hpp>
+#include <motion/blend.hpp>
+#include <motion/bvh.hpp>
+#include <motion/kinematics.hpp>
+#include <motion/scoring.hpp>
+#include <motion/transitions.hpp>
+
+#include "test_data.hpp"
+
+namespace {
+
+motion::clip walk(const std::string& name) {
+    return motion::load_bvh(test_data::file("locomotion/bandai_namco_2_normal/dataset-2_walk_normal_" + name + ".bvh"));
+}
+
+}  // namespace
+
+TEST_CASE("two copies of one real clip have transitions between equal frames at cost near 0", "[transitions][data]") {
+    const auto m = motion::default_metric();
+    const auto a = motion::make_features(walk("004"), m);
+    auto copy = walk("004");
+    copy.name = "copy";
+    const auto b = motion::make_features(copy, m);
+    const auto result = motion::find_transition_candidates({a, b}, {.threshold = std::nullopt, .percentile = 2, .radius = 1, .blend_half = 4, .cap_per_pair = std::nullopt});
+    // Between the copies the diagonal is a valley of zeros up to rounding: its minima are
+    // transitions at cost ~0, and nothing else comes near 0 (other steps of the gait cycle do
+    // make transitions, at a real cost).
+    int equal_frames = 0;
+    for (const auto& c : result.candidates) {
+        if (c.from_clip == c.to_clip) continue;
+        if (c.from_frame == c.to_frame) {
+            ++equal_frames;
+            CHECK(c.score < 1e-4);
+        } else {
+            CHECK(c.score > 1e-2);
+        }
+    }
+    CHECK(equal_frames >= 3);
+    for (const auto& c : result.candidates)
+        if (c.from_clip == c.to_clip) CHECK(std::abs(c.from_frame - c.to_frame) >= 9);
+}
+
+TEST_CASE("candidates fit their blends, lie under the threshold, keep the cap and do not depend on threads",
+          "[transitions][data]") {
+    const auto m = motion::default_metric();
+    std::vector<motion::frame_features> clips;
+    for (const auto* name : {"004", "005", "006"}) clips.push_back(motion::make_features(walk(name), m));
+    motion::transition_search_options options;
+    options.percentile = 3;
+    options.radius = 2;
+    options.blend_half = 5;
+    options.threads = 1;
+    const auto one = motion::find_transition_candidates(clips, options);
+    REQUIRE(!one.candidates.empty());
+    for (const auto& c : one.candidates) {
+        CHECK(c.score < one.threshold);
+        CHECK(c.from_frame - 5 >= 0);
+        CHECK(c.from_frame + 5 < clips[c.from_clip].frames);
+        CHECK(c.to_frame - 5 >= 0);
+        CHECK(c.to_frame + 6 < clips[c.to_clip].frames);
+    }
+    options.threads = 2;
+    const auto two = motion::find_transition_candidates(clips, options);
+    REQUIRE(two.candidates.size() == one.candidates.size());
+    for (std::size_t n = 0; n < one.candidates.size(); ++n) {
+        CHECK(two.candidates[n].from_frame == one.candidates[n].from_frame);
+        CHECK(two.candidates[n].to_frame == one.candidates[n].to_frame);
+        CHECK(two.candidates[n].score == one.candidates[n].score);
+    }
+    CHECK(two.threshold == one.threshold);
+
+    // The threshold is the percentile of all scores, to the histogram's resolution.
+    std::vector<float> all;
+    for (const auto& a : clips)
+        for (const auto& b : clips) {
+            const Eigen::MatrixXf s = motion::score_matrix(a, b);
+            all.insert(all.end(), s.data(), s.data() + s.size());
+        }
+    std::sort(all.begin(), all.end());
+    CHECK(one.threshold == Approx(all[all.size() * 3 / 100]).epsilon(0.015));
+
+    options.cap_per_pair = 2;
+    const auto capped = motion::find_transition_candidates(clips, options);
+    std::map<std::pair<int, int>, int> per_pair;
+    for (const auto& c : capped.candidates) ++per_pair[{c.from_clip, c.to_clip}];
+    for (const auto& [pair, count] : per_pair) CHECK(count <= 2);
+
+    options.cap_per_pair.reset();
+    options.threshold = 0.5;
+    for (const auto& c : motion::find_transition_candidates(clips, options).candidates) CHECK(c.score < 0.5);
+}
+
+TEST_CASE("the blend weight eases from A into B", "[blend]") {
+    const int k = 9;
+    CHECK(motion::blend_weight(k - 1, k) == Approx(0).margin(1e-12));
+    CHECK(motion::blend_weight(0, k) > 0.95);
+    for (int p = 1; p < k; ++p) CHECK(motion::blend_weight(p, k) < motion::blend_weight(p - 1, k));
+    CHECK(motion::blend_weight(k / 2, k) == Approx(2 * std::pow(5.0 / 9, 3) - 3 * std::pow(5.0 / 9, 2) + 1));
+}
+
+TEST_CASE("a placed pose shows the clip's frame moved by the placement", "[blend][data]") {
+    for (const auto* file : {"locomotion/bandai_namco_2_normal/dataset-2_walk_normal_004.bvh",
+                             "walk_styles/bandai_namco_1/dataset-1_walk_normal_002.bvh", "cmu/131_02.bvh"}) {
+        INFO(file);
+        const auto c = motion::load_bvh(test_data::file(file));
+        const int pelvis = motion::find_pelvis(c);
+        const motion::floor_alignment where{0.9, 120, -40};
+        motion::clip placed = c;
+        for (int f = 0; f < c.frames; f += 7) {
+            const auto p = motion::placed_pose(c, f, where, pelvis);
+            std::copy(p.rotations.begin(), p.rotations.end(), placed.rotations_at(f).begin());
+            std::copy(p.translations.begin(), p.translations.end(), placed.translations_at(f).begin());
+        }
+        const auto original = motion::forward_kinematics(c);
+        const auto moved = motion::forward_kinematics(placed);
+        for (int f = 0; f < c.frames; f += 7)
+            for (int k = 0; k < c.points(); ++k)
+                if (c.skeleton.is_at_or_below(k, pelvis))
+                    CHECK((moved.positions_at(f)[k] - where.apply(original.positions_at(f)[k])).norm() < 1e-9);
+    }
+}
+
+TEST_CASE("a blend starts near A, ends at B and stays between them", "[blend][data]") {
+    const auto a = walk("004");
+    const auto b = walk("005");
+    const int pelvis = motion::find_pelvis(a);
+    const motion::floor_alignment here, there{0.3, 10, 5};
+    motion::blending_curve curve;
+    for (int p = 0; p < 9; ++p) curve.emplace_back(40 + p, 60 + p);
+    const auto frames = motion::blend_along(a, here, b, there, curve, pelvis);
+    REQUIRE(frames.size() == 9);
+    const auto last = motion::placed_pose(b, 68, there, pelvis);
+    for (int k = 0; k < a.points(); ++k) {
+        CHECK(frames.back().rotations[k].angularDistance(last.rotations[k]) < 1e-9);
+        const auto first_a = motion::placed_pose(a, 40, here, pelvis);
+        const auto first_b = motion::placed_pose(b, 60, there, pelvis);
+        CHECK(frames.front().rotations[k].angularDistance(first_a.rotations[k]) <=
+              first_a.rotations[k].angularDistance(first_b.rotations[k]) * 0.05 + 1e-9);
+    }
+}
