@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds the toolkit and runs the demo on generated walk clips.
+# Installs the dependencies, builds the toolkit and runs the demo: a motion graph built from
+# generated walk clips, and a walk synthesized from it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -9,11 +10,15 @@ cmake --build build -j "$(nproc)"
 demo=demo-output
 rm -rf "$demo"
 mkdir -p "$demo"
+graphbuild=build/graphbuild/graphbuild
 build/examples/make_walks "$demo/clips" >/dev/null
-build/graphbuild/graphbuild info --json "$demo"/clips/*.bvh >"$demo/clips.json"
-build/graphbuild/graphbuild fk "$demo/clips/walk_normal.bvh" --stride 10 --out "$demo/walk_normal_fk.json"
+"$graphbuild" build "$demo/clips" --cap 4 --out "$demo/graph.json" --dot "$demo/graph.dot" --heatmaps "$demo/heatmaps"
+"$graphbuild" synth "$demo/graph.json" --seconds 20 --seed 1 --out "$demo/walk.bvh"
+"$graphbuild" info "$demo/walk.bvh"
 echo
 echo "demo output in $(pwd)/$demo:"
-echo "  clips/            generated walk clips (BVH)"
-echo "  clips.json        graphbuild info --json on them"
-echo "  walk_normal_fk.json  world positions of walk_normal, every 10th frame"
+echo "  clips/       five generated walk clips (BVH)"
+echo "  graph.json   the motion graph (docs/graph-format.md)"
+echo "  graph.dot    the same for Graphviz (dot -Tsvg graph.dot > graph.svg)"
+echo "  heatmaps/    the frame-pair scores of each clip pair, transitions in red"
+echo "  walk.bvh     20 s synthesized by walking the graph (plays in Blender or three.js)"
