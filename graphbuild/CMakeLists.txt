@@ -17,6 +17,7 @@ target_link_libraries(graphbuild_core PUBLIC motion::motion Boost::graph PRIVATE
 add_executable(graphbuild
   main.cpp
   build_command.cpp
+  clip_commands.cpp
   fk_command.cpp
   info_command.cpp
   matrix_command.cpp

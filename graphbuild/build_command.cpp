@@ -4,14 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <atomic>
-#include <functional>
 #include <map>
-#include <mutex>
-#include <thread>
 #include <motion/atomic_file.hpp>
 #include <motion/bvh.hpp>
 #include <motion/input_error.hpp>
+#include <motion/parallel.hpp>
 #include <motion/scoring.hpp>
 #include <motion/transitions.hpp>
 
@@ -54,29 +51,6 @@ void check_one_skeleton(const std::vector<motion::clip>& clips) {
             throw motion::input_error(c.source, "its skeleton differs from " + clips.front().source +
                                                     "'s; a motion graph needs clips of one skeleton");
     }
-}
-
-/// Calls work(n) for n in [0, count) on `threads` threads (0: all cores), each n once.
-void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
-    const int pool_size = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr failure;
-    std::mutex failing;
-    const auto run = [&] {
-        try {
-            for (std::size_t n = next++; n < count; n = next++) work(n);
-        } catch (...) {
-            const std::lock_guard lock(failing);
-            failure = std::current_exception();
-            next = count;
-        }
-    };
-    {
-        std::vector<std::jthread> pool;
-        for (int t = 1; t < pool_size; ++t) pool.emplace_back(run);
-        run();
-    }
-    if (failure) std::rethrow_exception(failure);
 }
 
 void write_heatmaps(const std::filesystem::path& folder, const std::vector<motion::frame_features>& features,
@@ -162,7 +136,7 @@ void add_build_command(CLI::App& app) {
         const double scoring_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
         std::vector<graph_transition> transitions(search.candidates.size());
-        parallel_for(transitions.size(), opts->threads, [&](std::size_t n) {
+        motion::parallel_for(transitions.size(), opts->threads, [&](std::size_t n) {
             const auto& c = search.candidates[n];
             transitions[n] = describe_transition(features[c.from_clip], features[c.to_clip], c, half, opts->slope_limit);
         });

@@ -99,26 +99,32 @@ std::string format_value(double v) {
 
 }  // namespace
 
-void write_heatmap_png(const std::filesystem::path& path, const Eigen::MatrixXf& scores, const heatmap_marks& marks) {
-    const int rows = static_cast<int>(scores.rows());
-    const int cols = static_cast<int>(scores.cols());
+void write_heatmap_png(const std::filesystem::path& path, const Eigen::MatrixXf& scores, const heatmap_marks& marks,
+                       int scale) {
+    scale = std::max(1, scale);
+    const int rows = static_cast<int>(scores.rows()) * scale;
+    const int cols = static_cast<int>(scores.cols()) * scale;
     const double low = scores.size() ? scores.minCoeff() : 0;
     const double high = scores.size() ? scores.maxCoeff() : 1;
     const double span = high > low ? high - low : 1;
     constexpr int legend_width = 90, bar_width = 12, margin = 6, text_scale = 2;
     const int legend_height = std::max(rows, 60);
     image img(cols + legend_width, legend_height);
-    for (int i = 0; i < rows; ++i)
-        for (int j = 0; j < cols; ++j) img.set(j, i, viridis((scores(i, j) - low) / span));
-    for (const auto& [i, j] : marks.curve) img.set(j, i, {230, 30, 30});
+    for (int y = 0; y < rows; ++y)
+        for (int x = 0; x < cols; ++x) img.set(x, y, viridis((scores(y / scale, x / scale) - low) / span));
+    // Marks sit at the centre of their pair's pixels.
+    const auto at = [&](int frame) { return frame * scale + scale / 2; };
+    for (const auto& [i, j] : marks.curve)
+        for (int d = -(scale / 4); d <= scale / 4; ++d)
+            for (int e = -(scale / 4); e <= scale / 4; ++e) img.set(at(j) + e, at(i) + d, {230, 30, 30});
     for (const auto& [i, j] : marks.minima) {
-        img.set(j, i, {255, 255, 255});
-        for (const auto& [di, dj] : {std::pair{0, 1}, {1, 0}, {0, -1}, {-1, 0}}) img.set(j + dj, i + di, {255, 255, 255});
+        img.set(at(j), at(i), {255, 255, 255});
+        for (const auto& [di, dj] : {std::pair{0, 1}, {1, 0}, {0, -1}, {-1, 0}}) img.set(at(j) + dj, at(i) + di, {255, 255, 255});
     }
     for (const auto& [i, j] : marks.transitions)
         for (int d = -3; d <= 3; ++d) {
-            img.set(j + d, i + d, {230, 30, 30});
-            img.set(j + d, i - d, {230, 30, 30});
+            img.set(at(j) + d, at(i) + d, {230, 30, 30});
+            img.set(at(j) + d, at(i) - d, {230, 30, 30});
         }
     // The legend: a bar from the highest score (top) to the lowest (bottom), the range beside it.
     const int bar_x = cols + margin;

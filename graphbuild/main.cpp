@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
     graphbuild::add_matrix_command(app);
     graphbuild::add_build_command(app);
     graphbuild::add_synth_command(app);
+    graphbuild::add_period_command(app);
+    graphbuild::add_compare_command(app);
+    graphbuild::add_distances_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

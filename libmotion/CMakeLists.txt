@@ -3,11 +3,14 @@ add_library(motion
   src/atomic_file.cpp
   src/blend.cpp
   src/bvh.cpp
+  src/clip_distance.cpp
   src/features.cpp
   src/input_error.cpp
   src/kinematics.cpp
   src/metric.cpp
   src/minima.cpp
+  src/parallel.cpp
+  src/period.cpp
   src/resample.cpp
   src/scoring.cpp
   src/skeleton.cpp

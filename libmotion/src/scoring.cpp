@@ -1,9 +1,8 @@
-#include <atomic>
 #include <motion/input_error.hpp>
+#include <motion/parallel.hpp>
 #include <motion/scoring.hpp>
 #include <mutex>
 #include <numbers>
-#include <thread>
 
 #include "floor_fit.hpp"
 
@@ -326,47 +325,28 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
     const int tile_rows = (a.frames + size - 1) / size;
     const int tile_cols = (b.frames + size - 1) / size;
     const int tiles = tile_rows * tile_cols;
-    const int threads = std::clamp(
-        options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency()), 1,
-        std::max(1, tiles));
-    std::atomic<int> next{0};
     std::mutex visiting;
-    std::exception_ptr failure;
-    auto work = [&] {
+    parallel_for(static_cast<std::size_t>(tiles), options.threads, [&](std::size_t t) {
+        thread_local std::vector<float> scores;  // kept across the tiles a thread takes
         tile_kernel<wide_block> kernel(a, b);
-        std::vector<float> scores;
-        for (int t = next++; t < tiles; t = next++) {
-            try {
-                score_tile tile;
-                tile.core_row_begin = (t / tile_cols) * size;
-                tile.core_row_end = std::min(a.frames, tile.core_row_begin + size);
-                tile.core_col_begin = (t % tile_cols) * size;
-                tile.core_col_end = std::min(b.frames, tile.core_col_begin + size);
-                tile.row_begin = std::max(0, tile.core_row_begin - halo);
-                tile.row_end = std::min(a.frames, tile.core_row_end + halo);
-                tile.col_begin = std::max(0, tile.core_col_begin - halo);
-                tile.col_end = std::min(b.frames, tile.core_col_end + halo);
-                kernel.run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, scores);
-                tile.scores = scores;
-                if (options.concurrent_visits) {
-                    visit(tile);
-                } else {
-                    const std::lock_guard lock(visiting);
-                    if (!failure) visit(tile);
-                }
-            } catch (...) {
-                const std::lock_guard lock(visiting);
-                if (!failure) failure = std::current_exception();
-                next = tiles;
-            }
+        score_tile tile;
+        tile.core_row_begin = static_cast<int>(t / tile_cols) * size;
+        tile.core_row_end = std::min(a.frames, tile.core_row_begin + size);
+        tile.core_col_begin = static_cast<int>(t % tile_cols) * size;
+        tile.core_col_end = std::min(b.frames, tile.core_col_begin + size);
+        tile.row_begin = std::max(0, tile.core_row_begin - halo);
+        tile.row_end = std::min(a.frames, tile.core_row_end + halo);
+        tile.col_begin = std::max(0, tile.core_col_begin - halo);
+        tile.col_end = std::min(b.frames, tile.core_col_end + halo);
+        kernel.run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, scores);
+        tile.scores = scores;
+        if (options.concurrent_visits) {
+            visit(tile);
+        } else {
+            const std::lock_guard lock(visiting);
+            visit(tile);
         }
-    };
-    {
-        std::vector<std::jthread> pool;
-        for (int n = 1; n < threads; ++n) pool.emplace_back(work);
-        work();
-    }
-    if (failure) std::rethrow_exception(failure);
+    });
 }
 
 Eigen::MatrixXf score_block(const frame_features& a, const frame_features& b, int i0, int i1, int j0,

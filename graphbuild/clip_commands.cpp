@@ -1,0 +1,156 @@
+// period, compare and distances: cyclic motions as wholes.
+
+#include <filesystem>
+#include <iostream>
+#include <motion/atomic_file.hpp>
+#include <motion/bvh.hpp>
+#include <motion/clip_distance.hpp>
+#include <motion/period.hpp>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "heatmap.hpp"
+#include "options.hpp"
+
+namespace graphbuild {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json curve_json(const motion::blending_curve& curve) {
+    json out = json::array();
+    for (const auto& [a, b] : curve) out.push_back({a, b});
+    return out;
+}
+
+}  // namespace
+
+void add_period_command(CLI::App& app) {
+    struct options {
+        std::string file, metric, loop_out;
+        bool json = false;
+        double seam_seconds = 0.2;
+    };
+    auto opts = std::make_shared<options>();
+    auto* cmd = app.add_subcommand("period", "Find one period (gait cycle) of a cyclic motion");
+    cmd->add_option("file", opts->file, "BVH file")->required();
+    cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
+    cmd->add_flag("--json", opts->json, "Print JSON");
+    cmd->add_option("--loop-out", opts->loop_out, "Write one period as a looping BVH clip, its seam blended");
+    cmd->add_option("--seam-seconds", opts->seam_seconds, "Length of the loop's blended seam (default 0.2)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->callback([opts] {
+        const motion::metric m = metric_from_option(opts->metric);
+        const motion::clip c = motion::load_bvh(opts->file);
+        const motion::frame_features f = motion::make_features(c, m);
+        const motion::gait_period p = motion::find_period(f);
+        if (!opts->loop_out.empty()) {
+            const int seam = static_cast<int>(std::lround(opts->seam_seconds / f.frame_time));
+            motion::save_bvh(motion::loop_period(c, f, p, seam), opts->loop_out);
+        }
+        if (opts->json) {
+            json j{{"file", opts->file},
+                   {"period_frames", p.period_frames},
+                   {"period_seconds", p.period_seconds},
+                   {"start_frame", p.start_frame},
+                   {"clarity", p.clarity},
+                   {"frame_time", f.frame_time},
+                   {"shift_scores", json(std::vector<double>(p.shift_scores.begin() + 1, p.shift_scores.end()))}};
+            std::cout << j.dump(2) << "\n";
+        } else {
+            std::cout << opts->file << ": period " << p.period_frames << " frames (" << p.period_seconds << " s), from frame "
+                      << p.start_frame << ", clarity " << p.clarity << "\n";
+        }
+    });
+}
+
+void add_compare_command(CLI::App& app) {
+    struct options {
+        std::string a, b, metric, png;
+        bool json = false;
+        int slope_limit = 2;
+    };
+    auto opts = std::make_shared<options>();
+    auto* cmd = app.add_subcommand("compare", "Compare two cyclic motions as wholes: one period each, the best blending curve");
+    cmd->add_option("a", opts->a, "BVH file A")->required();
+    cmd->add_option("b", opts->b, "BVH file B")->required();
+    cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
+    cmd->add_option("--slope-limit", opts->slope_limit, "Slope limit of the blending curve (default 2)")->check(CLI::PositiveNumber);
+    cmd->add_flag("--json", opts->json, "Print JSON");
+    cmd->add_option("--png", opts->png, "Draw the periods' comparison grid with the curve on it");
+    cmd->callback([opts] {
+        const motion::metric m = metric_from_option(opts->metric);
+        const auto fa = motion::make_features(motion::load_bvh(opts->a), m);
+        const auto fb = motion::make_features(motion::load_bvh(opts->b), m);
+        const auto r = motion::compare_clips(fa, fb, opts->slope_limit);
+        if (!opts->png.empty()) {
+            heatmap_marks marks;
+            for (const auto& [i, j] : r.curve)
+                marks.curve.emplace_back(i - r.period_a.start_frame, j - r.period_b.start_frame);
+            // Periods are short: draw each frame pair large enough to see the curve.
+            write_heatmap_png(opts->png, r.grid, marks, std::max(1, 320 / static_cast<int>(std::max(r.grid.rows(), r.grid.cols()))));
+        }
+        if (opts->json) {
+            json j{{"a", opts->a},
+                   {"b", opts->b},
+                   {"distance", r.distance},
+                   {"start_a", r.start_a},
+                   {"start_b", r.start_b},
+                   {"period_a", {{"start_frame", r.period_a.start_frame}, {"period_frames", r.period_a.period_frames}}},
+                   {"period_b", {{"start_frame", r.period_b.start_frame}, {"period_frames", r.period_b.period_frames}}},
+                   {"curve", curve_json(r.curve)}};
+            std::cout << j.dump(2) << "\n";
+        } else {
+            std::cout << "distance " << r.distance << " (periods of " << r.period_a.period_frames << " and "
+                      << r.period_b.period_frames << " frames; curve from frames " << r.start_a << " and " << r.start_b << ")\n";
+        }
+    });
+}
+
+void add_distances_command(CLI::App& app) {
+    struct options {
+        std::vector<std::string> files;
+        std::string metric, csv;
+        bool json = false;
+        int threads = 0;
+    };
+    auto opts = std::make_shared<options>();
+    auto* cmd = app.add_subcommand("distances", "The table of clip distances between cyclic motions");
+    cmd->add_option("files", opts->files, "BVH files")->required();
+    cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
+    cmd->add_option("--csv", opts->csv, "Write the table as CSV (a header row and column of names)");
+    cmd->add_flag("--json", opts->json, "Print JSON");
+    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->callback([opts] {
+        const motion::metric m = metric_from_option(opts->metric);
+        std::vector<motion::frame_features> features;
+        std::vector<std::string> names;
+        for (const auto& file : opts->files) {
+            features.push_back(motion::make_features(motion::load_bvh(file), m));
+            names.push_back(std::filesystem::path(file).stem().string());
+        }
+        const Eigen::MatrixXd table = motion::clip_distance_table(features, opts->threads);
+        if (!opts->csv.empty())
+            motion::write_file_atomically(opts->csv, [&](std::ostream& out) {
+                out << "clip";
+                for (const auto& n : names) out << ',' << n;
+                out << '\n';
+                for (std::size_t a = 0; a < names.size(); ++a) {
+                    out << names[a];
+                    for (std::size_t b = 0; b < names.size(); ++b) out << ',' << json(table(a, b)).dump();
+                    out << '\n';
+                }
+            });
+        if (opts->json || opts->csv.empty()) {
+            json rows = json::array();
+            for (std::size_t a = 0; a < names.size(); ++a) {
+                json row = json::array();
+                for (std::size_t b = 0; b < names.size(); ++b) row.push_back(table(a, b));
+                rows.push_back(std::move(row));
+            }
+            std::cout << json{{"clips", names}, {"distances", rows}}.dump() << "\n";
+        }
+    });
+}
+
+}  // namespace graphbuild

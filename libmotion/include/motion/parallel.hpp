@@ -1,0 +1,16 @@
+#pragma once
+// Running independent pieces of work on all cores.
+
+#include <cstddef>
+#include <functional>
+
+namespace motion {
+
+/// The number of threads `threads` asks for: itself when positive, else all cores (at least 1).
+int thread_count(int threads);
+
+/// Calls work(n) once for every n in [0, count), on thread_count(threads) threads (the caller's
+/// among them), in no fixed order. The first exception thrown stops the rest and is rethrown here.
+void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work);
+
+}  // namespace motion

@@ -1,0 +1,39 @@
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <motion/parallel.hpp>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace motion {
+
+int thread_count(int threads) {
+    return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
+    const auto pool_size = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(thread_count(threads)), std::max<std::size_t>(count, 1)));
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failing;
+    const auto run = [&] {
+        for (std::size_t n = next++; n < count; n = next++) {
+            try {
+                work(n);
+            } catch (...) {
+                const std::lock_guard lock(failing);
+                if (!failure) failure = std::current_exception();
+                next = count;
+            }
+        }
+    };
+    {
+        std::vector<std::jthread> pool;
+        for (int t = 1; t < pool_size; ++t) pool.emplace_back(run);
+        run();
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace motion
