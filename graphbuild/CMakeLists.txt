@@ -18,6 +18,7 @@ add_executable(graphbuild
   main.cpp
   build_command.cpp
   clip_commands.cpp
+  experiment_commands.cpp
   fk_command.cpp
   info_command.cpp
   matrix_command.cpp

@@ -13,5 +13,9 @@ void add_synth_command(CLI::App& app);
 void add_period_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_distances_command(CLI::App& app);
+void add_design_command(CLI::App& app);
+void add_table_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_fit_command(CLI::App& app);
 
 }  // namespace graphbuild

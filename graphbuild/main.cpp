@@ -16,6 +16,10 @@ int main(int argc, char** argv) {
     graphbuild::add_period_command(app);
     graphbuild::add_compare_command(app);
     graphbuild::add_distances_command(app);
+    graphbuild::add_design_command(app);
+    graphbuild::add_table_command(app);
+    graphbuild::add_simulate_command(app);
+    graphbuild::add_fit_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -5,11 +5,13 @@ add_library(motion
   src/bvh.cpp
   src/clip_distance.cpp
   src/features.cpp
+  src/fitting.cpp
   src/input_error.cpp
   src/kinematics.cpp
   src/metric.cpp
   src/minima.cpp
   src/parallel.cpp
+  src/perceptual.cpp
   src/period.cpp
   src/resample.cpp
   src/scoring.cpp

@@ -11,6 +11,8 @@ add_executable(unit_tests
   bvh_errors_test.cpp
   kinematics_test.cpp
   metric_test.cpp
+  period_test.cpp
+  perceptual_test.cpp
   resample_test.cpp
   scoring_test.cpp
   timewarp_test.cpp

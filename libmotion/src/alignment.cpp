@@ -17,7 +17,7 @@ floor_alignment floor_alignment::after(const floor_alignment& inner) const {
     return {std::remainder(theta + inner.theta, 2 * std::numbers::pi), shift.x(), shift.z()};
 }
 
-floor_alignment align_frames(const frame_features& a, const frame_features& b, int i, int j) {
+detail::floor_fit detail::fit_frames(const frame_features& a, const frame_features& b, int i, int j) {
     const auto window = detail::window_around(i, j, a.window_half, a.frames, b.frames);
     detail::floor_sums s;
     for (int t = window.lo; t <= window.hi; ++t) {
@@ -34,7 +34,11 @@ floor_alignment align_frames(const frame_features& a, const frame_features& b, i
             s.cross += w * (x * zb - xb * z);
         }
     }
-    const detail::floor_fit fit = detail::solve_floor_fit(s);
+    return detail::solve_floor_fit(s);
+}
+
+floor_alignment align_frames(const frame_features& a, const frame_features& b, int i, int j) {
+    const detail::floor_fit fit = detail::fit_frames(a, b, i, j);
     // Back from centred length units to file units: p_A = R (scale p_B) + t, where B's centre
     // turns with it and scale = unit_A / unit_B (1 for one skeleton).
     const double scale = a.unit / b.unit;

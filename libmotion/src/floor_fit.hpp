@@ -48,3 +48,14 @@ inline floor_fit solve_floor_fit(const floor_sums& s) {
 }
 
 }  // namespace motion::detail
+
+namespace motion {
+struct frame_features;
+namespace detail {
+
+/// The fit for frame pair (i, j) of two clips' features, in their centred length units, summed
+/// over the window directly (for single pairs; the tile kernel shares its sums instead).
+floor_fit fit_frames(const frame_features& a, const frame_features& b, int i, int j);
+
+}  // namespace detail
+}  // namespace motion

@@ -1,0 +1,175 @@
+// Perceptual experiments: votes files, tables, plans, simulated participants, and the fit.
+
+#include <catch2/catch.hpp>
+#include <motion/bvh.hpp>
+#include <motion/clip_distance.hpp>
+#include <motion/fitting.hpp>
+#include <motion/input_error.hpp>
+#include <motion/perceptual.hpp>
+#include <random>
+
+#include "test_data.hpp"
+
+namespace {
+
+std::string error_of(const std::string& text, bool plan = false) {
+    try {
+        motion::parse_experiment(text, "v.json", plan);
+    } catch (const motion::input_error& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+const std::string clips4 = R"("clips": ["a", "b", "c", "d", "e"])";
+
+/// The 21 walks of the Bandai Namco dataset 2, as features for `m`, named like their files.
+std::vector<motion::frame_features> walks(const motion::metric& m, std::vector<std::string>* names = nullptr) {
+    std::vector<motion::frame_features> out;
+    for (const auto& path : test_data::all_bvh_files()) {
+        if (path.parent_path().filename() != "bandai_namco_2") continue;
+        out.push_back(motion::make_features(motion::load_bvh(path), m));
+        if (names) names->push_back(path.stem().string());
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("a votes file reads as documented and bad ones name the trial and field", "[perceptual]") {
+    const auto e = motion::parse_experiment("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"],
+        "chosen": ["b", "d"], "participant": "p01"}]})", "v.json");
+    CHECK(e.trials.size() == 1);
+    CHECK(e.trials[0].chosen[1] == "d");
+    CHECK(e.trials[0].participant == "p01");
+    CHECK(error_of("[1]") == "v.json: (top): expected an object with \"clips\" and \"trials\"");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [], "notes": 1})") == "v.json: notes: unknown field; expected clips or trials");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c"], "chosen": ["a", "b"]}]})") ==
+          "v.json: trials[0].shown: expected 4 clip names");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "x"], "chosen": ["a", "b"]}]})") ==
+          "v.json: trials[0].shown: \"x\" is not one of the clips");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "c"], "chosen": ["a", "b"]}]})") ==
+          "v.json: trials[0].shown: expected four different clips");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"], "chosen": ["a", "e"]}]})") ==
+          "v.json: trials[0].chosen: 'e' was not shown in this trial");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"]}]})") ==
+          "v.json: trials[0].chosen: expected 2 clip names");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"]}]})", true) == "no error");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"], "chosen": ["a", "b"], "who": 1}]})") ==
+          "v.json: trials[0].who: unknown field; expected shown, chosen or participant");
+}
+
+TEST_CASE("the table counts pairs shown and chosen; pairs never shown together are missing", "[perceptual]") {
+    const auto e = motion::parse_experiment("{" + clips4 + R"(, "trials": [
+        {"shown": ["a", "b", "c", "d"], "chosen": ["a", "b"]},
+        {"shown": ["a", "b", "c", "d"], "chosen": ["c", "a"]},
+        {"shown": ["b", "c", "d", "a"], "chosen": ["b", "a"]}]})", "v.json");
+    const auto t = motion::make_distance_table(e);
+    CHECK(t.shown(0, 1) == 3);
+    CHECK(t.chosen(0, 1) == 2);
+    CHECK(t.distance(0, 1) == Approx(1 - 2.0 / 3));
+    CHECK(t.distance(2, 0) == Approx(1 - 1.0 / 3));
+    CHECK(t.distance(2, 3) == 1);          // shown, never chosen
+    CHECK(std::isnan(t.distance(0, 4)));  // "e" was never shown
+    CHECK(t.distance(1, 1) == 0);
+}
+
+TEST_CASE("a plan shows every pair about equally often and a round trip keeps it", "[perceptual]") {
+    std::vector<std::string> clips;
+    for (int k = 0; k < 21; ++k) clips.push_back("clip" + std::to_string(k));
+    const auto plan = motion::design_trials(clips, 700, 5);
+    CHECK(plan.trials.size() == 700);
+    const auto t = motion::make_distance_table(plan);
+    int low = 1 << 30, high = 0;
+    for (int a = 0; a < 21; ++a)
+        for (int b = a + 1; b < 21; ++b) {
+            low = std::min(low, t.shown(a, b));
+            high = std::max(high, t.shown(a, b));
+        }
+    CHECK(low >= 18);  // 700 trials x 6 pairs / 210 pairs = 20 on average
+    CHECK(high <= 22);
+    const auto again = motion::parse_experiment(motion::experiment_to_json(plan), "plan.json", true);
+    CHECK(again.trials[17].shown == plan.trials[17].shown);
+    CHECK_THROWS_AS(motion::design_trials({"a", "b", "c"}, 4, 1), motion::input_error);
+}
+
+TEST_CASE("a simulated participant with no noise picks the closest pair shown", "[perceptual]") {
+    const std::vector<std::string> clips{"a", "b", "c", "d", "e"};
+    Eigen::MatrixXd d(5, 5);
+    d << 0, 1, 5, 5, 5, 1, 0, 5, 5, 5, 5, 5, 0, 2, 5, 5, 5, 2, 0, 3, 5, 5, 5, 3, 0;
+    const auto votes = motion::simulate_votes(motion::design_trials(clips, 30, 2), d, 0.0, 1);
+    for (const auto& t : votes.trials) {
+        double best = 1e9;
+        for (int x = 0; x < 4; ++x)
+            for (int y = x + 1; y < 4; ++y)
+                best = std::min(best, d(t.shown[x][0] - 'a', t.shown[y][0] - 'a'));
+        CHECK(d(t.chosen[0][0] - 'a', t.chosen[1][0] - 'a') == best);
+    }
+}
+
+TEST_CASE("correlations", "[fitting]") {
+    CHECK(motion::pearson_correlation({1, 2, 3, 4}, {2, 4, 6, 8}) == Approx(1));
+    CHECK(motion::spearman_correlation({1, 2, 3, 4}, {1, 8, 27, 64}) == Approx(1));
+    CHECK(motion::spearman_correlation({1, 2, 3, 4}, {4, 3, 2, 1}) == Approx(-1));
+}
+
+TEST_CASE("fitted to a simulated participant, the metric ranks held-out pairs as the hidden one does", "[fitting][data]") {
+    motion::metric hidden = motion::default_metric();
+    hidden.measure.kind = motion::measure_kind::abs;
+    hidden.velocities.coefficient = 0;
+    hidden.angles.default_weight = 0.2;
+    hidden.angles.weights = {{"UpperArm_L", 3}, {"UpperArm_R", 3}, {"Spine", 2}};
+    hidden.positions.default_weight = 0.5;
+    hidden.positions.weights = {{"Hand_L", 4}, {"Hand_R", 4}};
+    std::vector<std::string> names;
+    const auto hidden_table = motion::clip_distance_table(walks(hidden, &names));
+    const auto plan = motion::design_trials(names, 3000, 2);
+    auto table = motion::make_distance_table(motion::simulate_votes(plan, hidden_table, 0.05, 3));
+
+    // Hold out a third of the pairs: the fit never sees them.
+    std::vector<std::pair<int, int>> held_out;
+    std::mt19937_64 random(4);
+    for (int a = 0; a < 21; ++a)
+        for (int b = a + 1; b < 21; ++b)
+            if (random() % 3 == 0) {
+                held_out.emplace_back(a, b);
+                table.distance(a, b) = table.distance(b, a) = std::numeric_limits<double>::quiet_NaN();
+            }
+    const auto base = motion::default_metric();
+    const auto samples = motion::sample_for_fit(walks(base), table);
+    motion::fit_options options;
+    options.kind = motion::measure_kind::abs;
+    options.terms = {true, true, false};  // the terms the participant's metric has
+    options.starts = 20;
+    options.folds = 0;
+    const auto fit = motion::fit_metric(samples, options);
+    const auto fitted_table = motion::clip_distance_table(walks(fit.fitted));
+    std::vector<double> fitted, truth;
+    for (const auto& [a, b] : held_out) {
+        fitted.push_back(fitted_table(a, b));
+        truth.push_back(hidden_table(a, b));
+    }
+    INFO("fit loss " << fit.loss << ", Spearman on the table " << fit.spearman);
+    CHECK(motion::spearman_correlation(fitted, truth) >= 0.9);
+}
+
+TEST_CASE("fitted to random votes, the cross-validated fit is no better than chance", "[fitting][data]") {
+    std::vector<std::string> names;
+    const auto base = motion::default_metric();
+    const auto clips = walks(base, &names);
+    auto votes = motion::design_trials(names, 1500, 6);
+    std::mt19937_64 random(7);
+    for (auto& t : votes.trials) {
+        const int first = static_cast<int>(random() % 4);
+        const int second = (first + 1 + static_cast<int>(random() % 3)) % 4;
+        t.chosen = {t.shown[first], t.shown[second]};
+    }
+    const auto samples = motion::sample_for_fit(clips, motion::make_distance_table(votes));
+    motion::fit_options options;
+    options.kind = motion::measure_kind::abs;
+    options.starts = 20;
+    const auto fit = motion::fit_metric(samples, options);
+    INFO("cross-validated loss " << fit.cv_loss << ", Spearman " << fit.cv_spearman);
+    CHECK(fit.cv_loss > 0.9);                     // no better than predicting the mean
+    CHECK(std::abs(fit.cv_spearman) < 0.3);
+}
