@@ -105,3 +105,36 @@ cli_test(build_mixed_skeletons EXIT 1 ARGS build ${bandai} ${data}/cmu/131_01.bv
 file(MAKE_DIRECTORY ${work}/empty)
 cli_test(build_empty_folder EXIT 1 ARGS build ${work}/empty STDERR "graphbuild: error: ${work}/empty: no .bvh files in this folder")
 cli_test(build_missing_file EXIT 1 ARGS build ${work}/missing.bvh STDERR "graphbuild: error: ${work}/missing.bvh: cannot open file")
+
+# Periods, whole-clip comparison, experiments and fitting, on the demo walks (walk_normal: a
+# 1.0 s gait cycle, 30 frames at 30 fps).
+set(demo ${work}/demo)
+cli_test(period_json EXIT 0 NEEDS demo_walks ARGS period ${demo}/walk_normal.bvh --json --loop-out ${work}/loop.bvh
+         STDOUT "\"period_frames\": 30,\n  \"period_seconds\": 1\\.0[0-9]*,\n  \"start_frame\": [0-9]+," FILE ${work}/loop.bvh "Frames: 30\n")
+cli_test(period_too_short EXIT 1 ARGS period ${data}/walk_styles/bandai_namco_1/dataset-1_walk_normal_002.bvh
+         STDERR "graphbuild: error: dataset-1_walk_normal_002: no period: the self-comparison has no minimum between the shifts looked for")
+cli_test(compare_json EXIT 0 NEEDS demo_walks ARGS compare ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh --json --png ${work}/compare.png
+         STDOUT "\"distance\": [0-9.e+-]+,.*\"period_b\": {.*\"curve\": " FILE ${work}/compare.png "^.PNG")
+cli_test(distances_json EXIT 0 NEEDS demo_walks ARGS distances ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh --json
+         STDOUT "^\\{\"clips\":\\[\"walk_normal\",\"walk_brisk\",\"walk_slow\"\\],\"distances\":\\[\\[0\\.0,")
+cli_test(design EXIT 0 NEEDS demo_walks ARGS design --clips ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh
+         ${demo}/walk_turn_left.bvh ${demo}/walk_turn_right.bvh --trials 60 --seed 3 --out ${work}/plan.json FILE ${work}/plan.json "\"shown\"")
+set_tests_properties(cli.design PROPERTIES FIXTURES_SETUP demo_plan)
+cli_test(simulate EXIT 0 NEEDS demo_plan ARGS simulate --metric ${work}/sigmoid.json --plan ${work}/plan.json --clips ${demo}/walk_normal.bvh
+         ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh ${demo}/walk_turn_left.bvh ${demo}/walk_turn_right.bvh --noise 0.01
+         --out ${work}/votes.json FILE ${work}/votes.json "\"chosen\"")
+set_tests_properties(cli.simulate PROPERTIES FIXTURES_SETUP demo_votes)
+cli_test(table_json EXIT 0 NEEDS demo_votes ARGS table ${work}/votes.json --json
+         STDOUT "\"distances\":\\[\\[0\\.0,.*\"shown\":\\[\\[0\\.0,[1-9]")
+cli_test(fit EXIT 0 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh
+         ${demo}/walk_turn_left.bvh ${demo}/walk_turn_right.bvh --votes ${work}/votes.json --measure abs --starts 4 --folds 0
+         --out ${work}/fitted.json --report ${work}/report.json FILE ${work}/report.json "\"near_zero\"")
+set_tests_properties(cli.fit PROPERTIES FIXTURES_SETUP demo_fit)
+cli_test(fitted_metric_scores EXIT 0 NEEDS demo_fit ARGS matrix ${demo}/walk_normal.bvh --metric ${work}/fitted.json --csv ${work}/fitted.csv
+         FILE ${work}/fitted.csv "^[0-9.e+-]+,[0-9.e+-]+,")
+file(WRITE ${work}/bad_votes.json "{\"clips\": [\"a\", \"b\", \"c\", \"d\"], \"trials\": [{\"shown\": [\"a\", \"b\", \"c\", \"d\"], \"chosen\": [\"a\", \"x\"]}]}")
+cli_test(table_bad_votes EXIT 1 ARGS table ${work}/bad_votes.json --csv ${work}/never.csv NO_FILE ${work}/never.csv
+         STDERR "graphbuild: error: ${work}/bad_votes.json: trials[0].chosen: \"x\" is not one of the clips")
+cli_test(fit_missing_clip EXIT 1 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json --out ${work}/never.json
+         NO_FILE ${work}/never.json
+         STDERR "graphbuild: error: ${work}/votes.json: clip 'walk_brisk' is not among the --clips files")
