@@ -55,11 +55,12 @@ void add_period_command(CLI::App& app) {
                    {"start_frame", p.start_frame},
                    {"clarity", p.clarity},
                    {"frame_time", f.frame_time},
-                   {"shift_scores", json(std::vector<double>(p.shift_scores.begin() + 1, p.shift_scores.end()))}};
+                   {"shift_scores",
+                    json(std::vector<double>(p.shift_scores.begin() + 1, p.shift_scores.end()))}};
             std::cout << j.dump(2) << "\n";
         } else {
-            std::cout << opts->file << ": period " << p.period_frames << " frames (" << p.period_seconds << " s), from frame "
-                      << p.start_frame << ", clarity " << p.clarity << "\n";
+            std::cout << opts->file << ": period " << p.period_frames << " frames (" << p.period_seconds
+                      << " s), from frame " << p.start_frame << ", clarity " << p.clarity << "\n";
         }
     });
 }
@@ -71,11 +72,13 @@ void add_compare_command(CLI::App& app) {
         int slope_limit = 2;
     };
     auto opts = std::make_shared<options>();
-    auto* cmd = app.add_subcommand("compare", "Compare two cyclic motions as wholes: one period each, the best blending curve");
+    auto* cmd = app.add_subcommand(
+        "compare", "Compare two cyclic motions as wholes: one period each, the best blending curve");
     cmd->add_option("a", opts->a, "BVH file A")->required();
     cmd->add_option("b", opts->b, "BVH file B")->required();
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
-    cmd->add_option("--slope-limit", opts->slope_limit, "Slope limit of the blending curve (default 2)")->check(CLI::PositiveNumber);
+    cmd->add_option("--slope-limit", opts->slope_limit, "Slope limit of the blending curve (default 2)")
+        ->check(CLI::PositiveNumber);
     cmd->add_flag("--json", opts->json, "Print JSON");
     cmd->add_option("--png", opts->png, "Draw the periods' comparison grid with the curve on it");
     cmd->callback([opts] {
@@ -88,7 +91,8 @@ void add_compare_command(CLI::App& app) {
             for (const auto& [i, j] : r.curve)
                 marks.curve.emplace_back(i - r.period_a.start_frame, j - r.period_b.start_frame);
             // Periods are short: draw each frame pair large enough to see the curve.
-            write_heatmap_png(opts->png, r.grid, marks, std::max(1, 320 / static_cast<int>(std::max(r.grid.rows(), r.grid.cols()))));
+            write_heatmap_png(opts->png, r.grid, marks,
+                              std::max(1, 320 / static_cast<int>(std::max(r.grid.rows(), r.grid.cols()))));
         }
         if (opts->json) {
             json j{{"a", opts->a},
@@ -96,13 +100,16 @@ void add_compare_command(CLI::App& app) {
                    {"distance", r.distance},
                    {"start_a", r.start_a},
                    {"start_b", r.start_b},
-                   {"period_a", {{"start_frame", r.period_a.start_frame}, {"period_frames", r.period_a.period_frames}}},
-                   {"period_b", {{"start_frame", r.period_b.start_frame}, {"period_frames", r.period_b.period_frames}}},
+                   {"period_a",
+                    {{"start_frame", r.period_a.start_frame}, {"period_frames", r.period_a.period_frames}}},
+                   {"period_b",
+                    {{"start_frame", r.period_b.start_frame}, {"period_frames", r.period_b.period_frames}}},
                    {"curve", curve_json(r.curve)}};
             std::cout << j.dump(2) << "\n";
         } else {
             std::cout << "distance " << r.distance << " (periods of " << r.period_a.period_frames << " and "
-                      << r.period_b.period_frames << " frames; curve from frames " << r.start_a << " and " << r.start_b << ")\n";
+                      << r.period_b.period_frames << " frames; curve from frames " << r.start_a << " and "
+                      << r.start_b << ")\n";
         }
     });
 }
@@ -120,7 +127,8 @@ void add_distances_command(CLI::App& app) {
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
     cmd->add_option("--csv", opts->csv, "Write the table as CSV (a header row and column of names)");
     cmd->add_flag("--json", opts->json, "Print JSON");
-    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
+        ->check(CLI::NonNegativeNumber);
     cmd->callback([opts] {
         const motion::metric m = metric_from_option(opts->metric);
         std::vector<motion::frame_features> features;

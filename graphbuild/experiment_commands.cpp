@@ -25,14 +25,16 @@ std::string clip_name(const std::string& name_or_file) {
 }
 
 /// Features of the experiment's clips, in its order, from BVH files named like them.
-std::vector<motion::frame_features> experiment_features(const motion::experiment& e, const std::vector<std::string>& files,
+std::vector<motion::frame_features> experiment_features(const motion::experiment& e,
+                                                        const std::vector<std::string>& files,
                                                         const motion::metric& m, const std::string& source) {
     std::map<std::string, std::string> by_name;
     for (const auto& file : files) by_name[clip_name(file)] = file;
     std::vector<motion::frame_features> features;
     for (const auto& name : e.clips) {
         const auto found = by_name.find(name);
-        if (found == by_name.end()) throw motion::input_error(source, "clip '" + name + "' is not among the --clips files");
+        if (found == by_name.end())
+            throw motion::input_error(source, "clip '" + name + "' is not among the --clips files");
         features.push_back(motion::make_features(motion::load_bvh(found->second), m));
     }
     return features;
@@ -42,7 +44,8 @@ json matrix_json(const Eigen::MatrixXd& m) {
     json rows = json::array();
     for (Eigen::Index a = 0; a < m.rows(); ++a) {
         json row = json::array();
-        for (Eigen::Index b = 0; b < m.cols(); ++b) row.push_back(std::isfinite(m(a, b)) ? json(m(a, b)) : json(nullptr));
+        for (Eigen::Index b = 0; b < m.cols(); ++b)
+            row.push_back(std::isfinite(m(a, b)) ? json(m(a, b)) : json(nullptr));
         rows.push_back(std::move(row));
     }
     return rows;
@@ -60,7 +63,8 @@ json report_json(const std::string& name, const motion::fit_result& r) {
     for (int t = 0; t < 3; ++t) {
         json term = json::object();
         for (const auto& [point, w] : r.weights[t]) term[point] = w;
-        if (!term.empty()) weights[std::string(motion::term_name(static_cast<motion::term_kind>(t)))] = std::move(term);
+        if (!term.empty())
+            weights[std::string(motion::term_name(static_cast<motion::term_kind>(t)))] = std::move(term);
     }
     return {{"measure", name},
             {"metric", json::parse(motion::metric_to_json(r.fitted))["measure"]},
@@ -85,8 +89,10 @@ void add_design_command(CLI::App& app) {
         std::string out;
     };
     auto opts = std::make_shared<options>();
-    auto* cmd = app.add_subcommand("design", "Plan a perceptual experiment: trials of four clips, each pair shown about equally often");
-    cmd->add_option("--clips", opts->clips, "Clip names, or BVH files (named by their base names)")->required();
+    auto* cmd = app.add_subcommand(
+        "design", "Plan a perceptual experiment: trials of four clips, each pair shown about equally often");
+    cmd->add_option("--clips", opts->clips, "Clip names, or BVH files (named by their base names)")
+        ->required();
     cmd->add_option("--trials", opts->trials, "Number of trials")->required()->check(CLI::PositiveNumber);
     cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
     cmd->add_option("--out", opts->out, "The plan (a votes file with no choices yet)")->required();
@@ -94,7 +100,8 @@ void add_design_command(CLI::App& app) {
         std::vector<std::string> names;
         for (const auto& c : opts->clips) names.push_back(clip_name(c));
         const auto plan = motion::design_trials(names, opts->trials, opts->seed);
-        motion::write_file_atomically(opts->out, [&](std::ostream& out) { out << motion::experiment_to_json(plan); });
+        motion::write_file_atomically(opts->out,
+                                      [&](std::ostream& out) { out << motion::experiment_to_json(plan); });
     });
 }
 
@@ -104,9 +111,11 @@ void add_table_command(CLI::App& app) {
         bool json = false;
     };
     auto opts = std::make_shared<options>();
-    auto* cmd = app.add_subcommand("table", "The perceptual distance table 1 - chosen / shown of a votes file");
+    auto* cmd =
+        app.add_subcommand("table", "The perceptual distance table 1 - chosen / shown of a votes file");
     cmd->add_option("votes", opts->votes, "votes file (docs/votes.md)")->required();
-    cmd->add_option("--csv", opts->csv, "Write the distances as CSV, empty where a pair was never shown together");
+    cmd->add_option("--csv", opts->csv,
+                    "Write the distances as CSV, empty where a pair was never shown together");
     cmd->add_flag("--json", opts->json, "Print JSON with the counts");
     cmd->callback([opts] {
         const auto table = motion::make_distance_table(motion::load_experiment(opts->votes));
@@ -119,7 +128,8 @@ void add_table_command(CLI::App& app) {
                     out << table.clips[a];
                     for (std::size_t b = 0; b < table.clips.size(); ++b) {
                         out << ',';
-                        const double d = table.distance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+                        const double d =
+                            table.distance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
                         if (std::isfinite(d)) out << json(d).dump();
                     }
                     out << '\n';
@@ -143,18 +153,23 @@ void add_simulate_command(CLI::App& app) {
         std::uint64_t seed = 1;
     };
     auto opts = std::make_shared<options>();
-    auto* cmd = app.add_subcommand("simulate", "Run a plan with a simulated participant who follows a hidden metric");
+    auto* cmd =
+        app.add_subcommand("simulate", "Run a plan with a simulated participant who follows a hidden metric");
     cmd->add_option("--metric", opts->metric, "The hidden metric.json")->required();
     cmd->add_option("--plan", opts->plan, "The plan from design")->required();
     cmd->add_option("--clips", opts->clips, "The plan's clips as BVH files")->required();
-    cmd->add_option("--noise", opts->noise, "Gaussian noise added to each pair's distance (default 0)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--noise", opts->noise, "Gaussian noise added to each pair's distance (default 0)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
     cmd->add_option("--out", opts->out, "The votes file to write")->required();
     cmd->callback([opts] {
         const motion::experiment plan = motion::load_experiment(opts->plan, true);
-        const auto features = experiment_features(plan, opts->clips, motion::load_metric(opts->metric), opts->plan);
-        const auto votes = motion::simulate_votes(plan, motion::clip_distance_table(features), opts->noise, opts->seed);
-        motion::write_file_atomically(opts->out, [&](std::ostream& out) { out << motion::experiment_to_json(votes); });
+        const auto features =
+            experiment_features(plan, opts->clips, motion::load_metric(opts->metric), opts->plan);
+        const auto votes =
+            motion::simulate_votes(plan, motion::clip_distance_table(features), opts->noise, opts->seed);
+        motion::write_file_atomically(opts->out,
+                                      [&](std::ostream& out) { out << motion::experiment_to_json(votes); });
     });
 }
 
@@ -171,12 +186,17 @@ void add_fit_command(CLI::App& app) {
     cmd->add_option("--votes", opts->votes, "votes file")->required();
     cmd->add_option("--measure", opts->measure, "square, abs, sigmoid, power or all (default all)")
         ->check(CLI::IsMember({"square", "abs", "sigmoid", "power", "all"}));
-    cmd->add_option("--terms", opts->terms, "Terms to fit, comma-separated (default angles,positions,velocities)");
-    cmd->add_option("--metric", opts->metric, "Starting metric: rate, window, length unit, curves (default built-in)");
-    cmd->add_option("--starts", opts->starts, "Random starts per measure (default 1000)")->check(CLI::PositiveNumber);
-    cmd->add_option("--folds", opts->folds, "Folds of the cross-validated loss (default 5; 0: none)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--terms", opts->terms,
+                    "Terms to fit, comma-separated (default angles,positions,velocities)");
+    cmd->add_option("--metric", opts->metric,
+                    "Starting metric: rate, window, length unit, curves (default built-in)");
+    cmd->add_option("--starts", opts->starts, "Random starts per measure (default 1000)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--folds", opts->folds, "Folds of the cross-validated loss (default 5; 0: none)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
-    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--out", opts->out, "The best fit as metric.json")->required();
     cmd->add_option("--report", opts->report, "Write the report (every measure fitted) as JSON");
     cmd->callback([opts] {
@@ -184,10 +204,15 @@ void add_fit_command(CLI::App& app) {
         fit.terms = {false, false, false};
         std::stringstream list(opts->terms);
         for (std::string term; std::getline(list, term, ',');) {
-            if (term == "angles") fit.terms[0] = true;
-            else if (term == "positions") fit.terms[1] = true;
-            else if (term == "velocities") fit.terms[2] = true;
-            else throw motion::input_error("--terms", "unknown term '" + term + "'; expected angles, positions or velocities");
+            if (term == "angles")
+                fit.terms[0] = true;
+            else if (term == "positions")
+                fit.terms[1] = true;
+            else if (term == "velocities")
+                fit.terms[2] = true;
+            else
+                throw motion::input_error(
+                    "--terms", "unknown term '" + term + "'; expected angles, positions or velocities");
         }
         fit.starts = opts->starts;
         fit.seed = opts->seed;
@@ -195,26 +220,32 @@ void add_fit_command(CLI::App& app) {
         fit.folds = opts->folds;
         const motion::experiment votes = motion::load_experiment(opts->votes);
         const auto table = motion::make_distance_table(votes);
-        const auto features = experiment_features(votes, opts->clips, metric_from_option(opts->metric), opts->votes);
+        const auto features =
+            experiment_features(votes, opts->clips, metric_from_option(opts->metric), opts->votes);
         const auto samples = motion::sample_for_fit(features, table, opts->threads);
-        const std::vector<std::string> measures = opts->measure == "all" ? std::vector<std::string>{"square", "abs", "sigmoid", "power"}
-                                                                         : std::vector<std::string>{opts->measure};
+        const std::vector<std::string> measures =
+            opts->measure == "all" ? std::vector<std::string>{"square", "abs", "sigmoid", "power"}
+                                   : std::vector<std::string>{opts->measure};
         json report{{"votes", opts->votes}, {"pairs", samples.pairs.size()}, {"fits", json::array()}};
         std::optional<motion::fit_result> best;
         for (const auto& name : measures) {
             fit.kind = measure_from_name(name);
             const auto r = motion::fit_metric(samples, fit);
-            std::cerr << name << ": loss " << r.loss << ", Spearman " << r.spearman << ", cross-validated loss " << r.cv_loss
-                      << " (Spearman " << r.cv_spearman << ")\n";
+            std::cerr << name << ": loss " << r.loss << ", Spearman " << r.spearman
+                      << ", cross-validated loss " << r.cv_loss << " (Spearman " << r.cv_spearman << ")\n";
             report["fits"].push_back(report_json(name, r));
             // The best is judged on held-out pairs when there are folds, else on the fit itself.
-            const auto judged = [&](const motion::fit_result& x) { return opts->folds >= 2 ? x.cv_loss : x.loss; };
+            const auto judged = [&](const motion::fit_result& x) {
+                return opts->folds >= 2 ? x.cv_loss : x.loss;
+            };
             if (!best || judged(r) < judged(*best)) best = r;
         }
         report["best"] = json::parse(motion::metric_to_json(best->fitted));
-        motion::write_file_atomically(opts->out, [&](std::ostream& out) { out << motion::metric_to_json(best->fitted) << "\n"; });
+        motion::write_file_atomically(
+            opts->out, [&](std::ostream& out) { out << motion::metric_to_json(best->fitted) << "\n"; });
         if (!opts->report.empty())
-            motion::write_file_atomically(opts->report, [&](std::ostream& out) { out << report.dump(2) << "\n"; });
+            motion::write_file_atomically(opts->report,
+                                          [&](std::ostream& out) { out << report.dump(2) << "\n"; });
     });
 }
 

@@ -18,10 +18,12 @@ void add_fk_command(CLI::App& app) {
         std::string out;
     };
     auto opts = std::make_shared<options>();
-    auto* cmd = app.add_subcommand("fk", "World positions of every joint and end site, as JSON in the file's units");
+    auto* cmd =
+        app.add_subcommand("fk", "World positions of every joint and end site, as JSON in the file's units");
     cmd->add_option("file", opts->file, "BVH file")->required();
     cmd->add_option("--start", opts->start, "First frame (default 0)")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--end", opts->end, "One past the last frame (default: all frames)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--end", opts->end, "One past the last frame (default: all frames)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--stride", opts->stride, "Frame step (default 1)")->check(CLI::PositiveNumber);
     cmd->add_option("--out", opts->out, "Write to this file instead of standard output");
     cmd->callback([opts] {

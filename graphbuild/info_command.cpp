@@ -14,7 +14,8 @@ void add_info_command(CLI::App& app) {
         bool json = false;
     };
     auto opts = std::make_shared<options>();
-    auto* cmd = app.add_subcommand("info", "Describe BVH files: joints, end sites, frames, rate, pelvis, length unit");
+    auto* cmd = app.add_subcommand(
+        "info", "Describe BVH files: joints, end sites, frames, rate, pelvis, length unit");
     cmd->add_option("files", opts->files, "BVH files")->required();
     cmd->add_flag("--json", opts->json, "Print a JSON array, one object per file");
     cmd->callback([opts] {

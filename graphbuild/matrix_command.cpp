@@ -18,7 +18,8 @@ void write_csv(std::ostream& out, const Eigen::MatrixXf& scores) {
         for (int j = 0; j < scores.cols(); ++j) {
             if (j > 0) out.put(',');
             const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), scores(i, j),
-                                           std::chars_format::general, 9).ptr;
+                                           std::chars_format::general, 9)
+                                 .ptr;
             out.write(buffer.data(), end - buffer.data());
         }
         out.put('\n');
@@ -34,27 +35,32 @@ void add_matrix_command(CLI::App& app) {
         int radius = 1;
     };
     auto opts = std::make_shared<options>();
-    auto* cmd = app.add_subcommand("matrix", "Score every frame of A against every frame of B with the perceptual metric");
+    auto* cmd = app.add_subcommand(
+        "matrix", "Score every frame of A against every frame of B with the perceptual metric");
     cmd->add_option("a", opts->a, "BVH file A (rows)")->required();
     cmd->add_option("b", opts->b, "BVH file B (columns; default: A)");
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
-    cmd->add_option("--csv", opts->csv, "Write the scores as CSV: a line per frame of A, 9 significant digits");
+    cmd->add_option("--csv", opts->csv,
+                    "Write the scores as CSV: a line per frame of A, 9 significant digits");
     cmd->add_option("--png", opts->png, "Write a heatmap with the local minima marked");
     cmd->add_option("--radius", opts->radius, "Neighbourhood radius of a local minimum (default 1: 3 x 3)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
+        ->check(CLI::NonNegativeNumber);
     cmd->footer("Without --csv or --png the CSV goes to standard output.");
     cmd->callback([opts] {
         const motion::metric m = metric_from_option(opts->metric);
         const motion::clip a = motion::load_bvh(opts->a);
         const motion::frame_features fa = motion::make_features(a, m);
-        const motion::frame_features fb = opts->b.empty() ? fa : motion::make_features(motion::load_bvh(opts->b), m);
+        const motion::frame_features fb =
+            opts->b.empty() ? fa : motion::make_features(motion::load_bvh(opts->b), m);
         const Eigen::MatrixXf scores = motion::score_matrix(fa, fb, {.threads = opts->threads});
         if (!opts->csv.empty())
             motion::write_file_atomically(opts->csv, [&](std::ostream& out) { write_csv(out, scores); });
         if (!opts->png.empty()) {
             heatmap_marks marks;
-            for (const auto& minimum : motion::local_minima(scores, opts->radius)) marks.minima.emplace_back(minimum.i, minimum.j);
+            for (const auto& minimum : motion::local_minima(scores, opts->radius))
+                marks.minima.emplace_back(minimum.i, minimum.j);
             write_heatmap_png(opts->png, scores, marks);
         }
         if (opts->csv.empty() && opts->png.empty()) write_csv(std::cout, scores);

@@ -19,8 +19,10 @@ struct graph_transition {
     int blend_frames = 0;                    ///< 2 h_b + 1: the blend windows' length
     double curve_cost = 0;                   ///< mean score along the curve
 
-    int leave_frame() const { return curve.front().first; }        ///< the last source frame played is leave_frame - 1
-    int arrive_frame() const { return curve.back().second + 1; }   ///< the target goes on from here
+    int leave_frame() const {
+        return curve.front().first;
+    }  ///< the last source frame played is leave_frame - 1
+    int arrive_frame() const { return curve.back().second + 1; }  ///< the target goes on from here
 };
 
 struct graph_node {
@@ -34,8 +36,8 @@ enum class edge_kind { clip, transition };
 struct graph_edge {
     int from = 0, to = 0;  ///< node ids
     edge_kind kind = edge_kind::clip;
-    double cost = 0;       ///< 0 for clip pieces, the transition's score otherwise
-    int transition = -1;   ///< index into transitions, for a transition edge
+    double cost = 0;      ///< 0 for clip pieces, the transition's score otherwise
+    int transition = -1;  ///< index into transitions, for a transition edge
 };
 
 struct pruning_summary {
@@ -58,7 +60,8 @@ graph_transition describe_transition(const motion::frame_features& a, const moti
 
 /// Nodes at every clip's first and last frame and wherever a transition leaves or arrives; a clip
 /// edge between consecutive nodes of each clip; an edge per transition.
-motion_graph make_motion_graph(const std::vector<int>& clip_frames, std::vector<graph_transition> transitions);
+motion_graph make_motion_graph(const std::vector<int>& clip_frames,
+                               std::vector<graph_transition> transitions);
 
 /// Keeps only the largest strongly connected component (most frames of clip pieces; then most
 /// nodes; then the one holding the lowest node id), so a walk through the graph never gets stuck.

@@ -7,7 +7,11 @@
 namespace graphbuild {
 
 progress_reporter::progress_reporter(std::string label, bool quiet)
-    : label_(std::move(label)), quiet_(quiet), terminal_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : label_(std::move(label)),
+      quiet_(quiet),
+      terminal_(isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 void progress_reporter::update(std::uint64_t done, std::uint64_t total) {
     if (quiet_ || total == 0) return;
@@ -20,8 +24,8 @@ void progress_reporter::update(std::uint64_t done, std::uint64_t total) {
         constexpr int width = 30;
         const int filled = static_cast<int>(fraction * width);
         const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
-        std::fprintf(stderr, "\r%s [%.*s%*s] %3.0f%%  ETA %4.0f s", label_.c_str(), filled, "##############################",
-                     width - filled, "", 100 * fraction, eta);
+        std::fprintf(stderr, "\r%s [%.*s%*s] %3.0f%%  ETA %4.0f s", label_.c_str(), filled,
+                     "##############################", width - filled, "", 100 * fraction, eta);
         drew_ = true;
     } else {
         const int tenth = static_cast<int>(fraction * 10);

@@ -8,14 +8,14 @@
 namespace graphbuild {
 
 class progress_reporter {
-public:
+  public:
     /// `quiet` prints nothing at all.
     progress_reporter(std::string label, bool quiet);
     void update(std::uint64_t done, std::uint64_t total);
     /// Ends the bar's line (a no-op for plain lines).
     void finish();
 
-private:
+  private:
     std::string label_;
     bool quiet_;
     bool terminal_;

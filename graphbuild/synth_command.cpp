@@ -15,7 +15,8 @@ void add_synth_command(CLI::App& app) {
     auto opts = std::make_shared<options>();
     auto* cmd = app.add_subcommand("synth", "Walk the motion graph at random and write the motion as BVH");
     cmd->add_option("graph", opts->graph, "graph JSON written by build")->required();
-    cmd->add_option("--seconds", opts->seconds, "Length of the walk (default 10)")->check(CLI::PositiveNumber);
+    cmd->add_option("--seconds", opts->seconds, "Length of the walk (default 10)")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--seed", opts->seed, "Random seed; the same seed gives the same walk (default 1)");
     cmd->add_option("--out", opts->out, "BVH file to write")->required();
     cmd->callback([opts] {

@@ -10,26 +10,26 @@ namespace {
 
 // 9 channels; line numbers below refer to this text.
 const std::string valid =
-    "HIERARCHY\n"                                                                  // 1
-    "ROOT Hips\n"                                                                  // 2
-    "{\n"                                                                          // 3
-    "  OFFSET 0 0 0\n"                                                             // 4
-    "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"   // 5
-    "  JOINT Spine\n"                                                              // 6
-    "  {\n"                                                                        // 7
-    "    OFFSET 0 10 0\n"                                                          // 8
-    "    CHANNELS 3 Zrotation Xrotation Yrotation\n"                               // 9
-    "    End Site\n"                                                               // 10
-    "    {\n"                                                                      // 11
-    "      OFFSET 0 5 0\n"                                                         // 12
-    "    }\n"                                                                      // 13
-    "  }\n"                                                                        // 14
-    "}\n"                                                                          // 15
-    "MOTION\n"                                                                     // 16
-    "Frames: 2\n"                                                                  // 17
-    "Frame Time: 0.0333333\n"                                                      // 18
-    "0 90 0 0 0 0 0 0 0\n"                                                         // 19
-    "1 90 0 10 0 0 5 0 0\n";                                                       // 20
+    "HIERARCHY\n"                                                                 // 1
+    "ROOT Hips\n"                                                                 // 2
+    "{\n"                                                                         // 3
+    "  OFFSET 0 0 0\n"                                                            // 4
+    "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"  // 5
+    "  JOINT Spine\n"                                                             // 6
+    "  {\n"                                                                       // 7
+    "    OFFSET 0 10 0\n"                                                         // 8
+    "    CHANNELS 3 Zrotation Xrotation Yrotation\n"                              // 9
+    "    End Site\n"                                                              // 10
+    "    {\n"                                                                     // 11
+    "      OFFSET 0 5 0\n"                                                        // 12
+    "    }\n"                                                                     // 13
+    "  }\n"                                                                       // 14
+    "}\n"                                                                         // 15
+    "MOTION\n"                                                                    // 16
+    "Frames: 2\n"                                                                 // 17
+    "Frame Time: 0.0333333\n"                                                     // 18
+    "0 90 0 0 0 0 0 0 0\n"                                                        // 19
+    "1 90 0 10 0 0 5 0 0\n";                                                      // 20
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
     const auto at = text.find(from);
@@ -51,13 +51,16 @@ TEST_CASE("the valid base text parses", "[bvh][errors]") {
     CHECK(c.skeleton.size() == 3);
 }
 
-TEST_CASE("malformed BVH gets an error naming the file, line, column and what was expected", "[bvh][errors]") {
+TEST_CASE("malformed BVH gets an error naming the file, line, column and what was expected",
+          "[bvh][errors]") {
     const std::vector<error_case> cases{
         {"empty file", "", "t.bvh:1:1: file is empty; expected HIERARCHY"},
         {"only whitespace", " \r\n\t\n", "t.bvh:1:1: file is empty; expected HIERARCHY"},
-        {"binary file", std::string("HIERARCHY\nROOT \0\x01\x02", 17), "t.bvh:2: binary data (a NUL byte); expected BVH text"},
+        {"binary file", std::string("HIERARCHY\nROOT \0\x01\x02", 17),
+         "t.bvh:2: binary data (a NUL byte); expected BVH text"},
         {"not a BVH file", "<html>\n", "t.bvh:1:1: expected HIERARCHY, found '<html>'"},
-        {"missing ROOT", replaced(valid, "ROOT Hips", "JOINT Hips"), "t.bvh:2:1: expected ROOT, found 'JOINT'"},
+        {"missing ROOT", replaced(valid, "ROOT Hips", "JOINT Hips"),
+         "t.bvh:2:1: expected ROOT, found 'JOINT'"},
         {"missing opening brace", replaced(valid, "ROOT Hips\n{", "ROOT Hips\n"),
          "t.bvh:4:3: expected '{', found 'OFFSET'"},
         {"OFFSET with a word", replaced(valid, "OFFSET 0 10 0", "OFFSET 0 ten 0"),
@@ -67,22 +70,28 @@ TEST_CASE("malformed BVH gets an error naming the file, line, column and what wa
         {"too many channels", replaced(valid, "CHANNELS 3", "CHANNELS 7"),
          "t.bvh:9:14: expected a channel count from 0 to 6, found '7'"},
         {"unknown channel name", replaced(valid, "3 Zrotation", "3 Wrotation"),
-         "t.bvh:9:16: expected a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation), "
+         "t.bvh:9:16: expected a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation or "
+         "Zrotation), "
          "found 'Wrotation'"},
-        {"a channel twice", replaced(valid, "Zrotation Xrotation Yrotation\n    End", "Zrotation Zrotation Yrotation\n    End"),
+        {"a channel twice",
+         replaced(valid, "Zrotation Xrotation Yrotation\n    End", "Zrotation Zrotation Yrotation\n    End"),
          "t.bvh:9:26: channel Zrotation listed twice for joint 'Spine'"},
         {"duplicate joint name", replaced(valid, "JOINT Spine", "JOINT Hips"),
          "t.bvh:6:9: duplicate joint name 'Hips' (first at line 2)"},
-        {"End without Site", replaced(valid, "End Site", "End Point"), "t.bvh:10:9: expected Site, found 'Point'"},
+        {"End without Site", replaced(valid, "End Site", "End Point"),
+         "t.bvh:10:9: expected Site, found 'Point'"},
         {"unknown keyword in a joint", replaced(valid, "JOINT Spine", "BONE Spine"),
          "t.bvh:6:3: expected JOINT, End Site or '}' in joint 'Hips', found 'BONE'"},
         {"missing closing brace", replaced(valid, "  }\n}\nMOTION", "  }\nMOTION"),
          "t.bvh:15:1: expected JOINT, End Site or '}' in joint 'Hips', found 'MOTION'"},
-        {"extra closing brace", replaced(valid, "}\nMOTION", "}\n}\nMOTION"), "t.bvh:16:1: expected MOTION, found '}'"},
+        {"extra closing brace", replaced(valid, "}\nMOTION", "}\n}\nMOTION"),
+         "t.bvh:16:1: expected MOTION, found '}'"},
         {"truncated in the hierarchy", valid.substr(0, valid.find("    End Site")),
          "t.bvh:10:1: unexpected end of file; expected '}' to close joint 'Spine'"},
-        {"truncated before MOTION", valid.substr(0, valid.find("MOTION")), "t.bvh:16:1: expected MOTION, found end of file"},
-        {"missing Frames:", replaced(valid, "Frames: 2", "Count: 2"), "t.bvh:17:1: expected Frames:, found 'Count:'"},
+        {"truncated before MOTION", valid.substr(0, valid.find("MOTION")),
+         "t.bvh:16:1: expected MOTION, found end of file"},
+        {"missing Frames:", replaced(valid, "Frames: 2", "Count: 2"),
+         "t.bvh:17:1: expected Frames:, found 'Count:'"},
         {"frame count not a number", replaced(valid, "Frames: 2", "Frames: two"),
          "t.bvh:17:9: expected a frame count of at least 1, found 'two'"},
         {"negative frame count", replaced(valid, "Frames: 2", "Frames: -2"),
@@ -108,11 +117,13 @@ TEST_CASE("malformed BVH gets an error naming the file, line, column and what wa
         {"infinity in the data", replaced(valid, "1 90 0 10", "1 90 -inf 10"),
          "t.bvh:20:6: expected a number in frame 1, found '-inf'"},
         {"fewer frame lines than Frames: says",
-         replaced(replaced(valid, "Frames: 2", "Frames: 3"), "1 90 0 10 0 0 5 0 0", "1.000 90.000 0.000 10.000 0.000 0.000 5.000 0.000 0.000"),
+         replaced(replaced(valid, "Frames: 2", "Frames: 3"), "1 90 0 10 0 0 5 0 0",
+                  "1.000 90.000 0.000 10.000 0.000 0.000 5.000 0.000 0.000"),
          "t.bvh:21:1: the data ends after 2 frames; Frames: says 3"},
         {"more frame lines than Frames: says", replaced(valid, "Frames: 2", "Frames: 1"),
          "t.bvh:20:1: more frame lines than Frames: says (1); expected end of file"},
-        {"no channels at all", "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\nMOTION\nFrames: 1\nFrame Time: 1\n",
+        {"no channels at all",
+         "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\nMOTION\nFrames: 1\nFrame Time: 1\n",
          "t.bvh:6: the hierarchy has no channels"},
     };
     REQUIRE(cases.size() >= 20);

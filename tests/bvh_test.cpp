@@ -46,12 +46,14 @@ text_counts count_text(const std::string& text) {
 }
 
 double quaternion_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-    return std::min((a.coeffs() - b.coeffs()).cwiseAbs().maxCoeff(), (a.coeffs() + b.coeffs()).cwiseAbs().maxCoeff());
+    return std::min((a.coeffs() - b.coeffs()).cwiseAbs().maxCoeff(),
+                    (a.coeffs() + b.coeffs()).cwiseAbs().maxCoeff());
 }
 
 }  // namespace
 
-TEST_CASE("every shared BVH file reads with the joint, end site and frame counts its text shows", "[bvh][data]") {
+TEST_CASE("every shared BVH file reads with the joint, end site and frame counts its text shows",
+          "[bvh][data]") {
     const auto files = test_data::all_bvh_files();
     REQUIRE(files.size() == 133);  // the count the data README states
     for (const auto& path : files) {
@@ -69,7 +71,8 @@ TEST_CASE("every shared BVH file reads with the joint, end site and frame counts
 
 TEST_CASE("the documented skeletons read as documented", "[bvh][data]") {
     SECTION("Bandai Namco: 22 joints, 6 channels each, a static root above Hips") {
-        const auto c = motion::load_bvh(test_data::file("walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh"));
+        const auto c =
+            motion::load_bvh(test_data::file("walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh"));
         CHECK(c.skeleton.joint_count() == 22);
         CHECK(c.skeleton.end_site_count() == 5);
         CHECK(c.skeleton.channel_count() == 132);
@@ -116,9 +119,10 @@ TEST_CASE("read, write, read gives the same clip for every shared file", "[bvh][
         double worst_rotation = 0;
         double worst_translation = 0;
         for (std::size_t n = 0; n < original.rotations.size(); ++n) {
-            worst_rotation = std::max(worst_rotation, quaternion_distance(original.rotations[n], again.rotations[n]));
-            worst_translation = std::max(worst_translation,
-                                         (original.translations[n] - again.translations[n]).cwiseAbs().maxCoeff());
+            worst_rotation =
+                std::max(worst_rotation, quaternion_distance(original.rotations[n], again.rotations[n]));
+            worst_translation = std::max(
+                worst_translation, (original.translations[n] - again.translations[n]).cwiseAbs().maxCoeff());
         }
         CHECK(worst_rotation < 1e-5);
         CHECK(worst_translation < 1e-5 * scale);
@@ -128,7 +132,8 @@ TEST_CASE("read, write, read gives the same clip for every shared file", "[bvh][
 TEST_CASE("joints with fewer than three rotation channels keep their angles through a write", "[bvh]") {
     const std::string text =
         "HIERARCHY\nROOT R\n{\n OFFSET 0 0 0\n CHANNELS 4 Xposition Yposition Zposition Yrotation\n"
-        " JOINT A\n {\n  OFFSET 0 1 0\n  CHANNELS 2 Zrotation Xrotation\n  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\n"
+        " JOINT A\n {\n  OFFSET 0 1 0\n  CHANNELS 2 Zrotation Xrotation\n  End Site\n  {\n   OFFSET 0 1 0\n  "
+        "}\n }\n}\n"
         "MOTION\nFrames: 2\nFrame Time: 0.04\n1 2 3 -130 -20 170\n0 0 0 45 80 -95\n";
     const auto original = motion::parse_bvh(text, "partial");
     std::ostringstream written;

@@ -50,7 +50,8 @@ graphbuild::graph_document build_document(const std::vector<motion::clip>& clips
     const auto search = motion::find_transition_candidates(features, options);
     std::vector<graphbuild::graph_transition> transitions;
     for (const auto& c : search.candidates)
-        transitions.push_back(graphbuild::describe_transition(features[c.from_clip], features[c.to_clip], c, half, 2));
+        transitions.push_back(
+            graphbuild::describe_transition(features[c.from_clip], features[c.to_clip], c, half, 2));
     doc.graph = graphbuild::make_motion_graph(frames, std::move(transitions));
     doc.pruning = graphbuild::prune_to_largest_component(doc.graph);
     doc.settings.threshold = search.threshold;
@@ -60,7 +61,8 @@ graphbuild::graph_document build_document(const std::vector<motion::clip>& clips
 std::vector<motion::clip> locomotion(std::initializer_list<const char*> names) {
     std::vector<motion::clip> clips;
     for (const auto* name : names) {
-        const auto path = test_data::file(std::string("locomotion/bandai_namco_2_normal/dataset-2_") + name + ".bvh");
+        const auto path =
+            test_data::file(std::string("locomotion/bandai_namco_2_normal/dataset-2_") + name + ".bvh");
         clips.push_back(motion::load_bvh(path));
         clips.back().source = path.string();
     }

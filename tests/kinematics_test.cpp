@@ -25,7 +25,9 @@ Eigen::Matrix3d rz(double a) {
     return (Eigen::Matrix3d() << c, -s, 0, s, c, 0, 0, 0, 1).finished();
 }
 
-Eigen::Matrix3d elementary(char axis, double a) { return axis == 'X' ? rx(a) : axis == 'Y' ? ry(a) : rz(a); }
+Eigen::Matrix3d elementary(char axis, double a) {
+    return axis == 'X' ? rx(a) : axis == 'Y' ? ry(a) : rz(a);
+}
 
 }  // namespace
 
@@ -35,13 +37,16 @@ TEST_CASE("each of the six rotation orders composes intrinsically in the order l
         INFO(order);
         std::string channels;
         for (const char axis : order) channels += std::string(" ") + axis + "rotation";
-        const std::string text = "HIERARCHY\nROOT R\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition" +
-                                 channels + "\n End Site\n {\n  OFFSET 1 2 3\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n" +
-                                 "10 20 30 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
+        const std::string text =
+            "HIERARCHY\nROOT R\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition" + channels +
+            "\n End Site\n {\n  OFFSET 1 2 3\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n" + "10 20 30 " +
+            std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
         const auto m = motion::forward_kinematics(motion::parse_bvh(text, "order"));
-        const Eigen::Matrix3d expected_rotation =
-            elementary(order[0], a * degrees) * elementary(order[1], b * degrees) * elementary(order[2], c * degrees);
-        const Eigen::Vector3d expected = Eigen::Vector3d(10, 20, 30) + expected_rotation * Eigen::Vector3d(1, 2, 3);
+        const Eigen::Matrix3d expected_rotation = elementary(order[0], a * degrees) *
+                                                  elementary(order[1], b * degrees) *
+                                                  elementary(order[2], c * degrees);
+        const Eigen::Vector3d expected =
+            Eigen::Vector3d(10, 20, 30) + expected_rotation * Eigen::Vector3d(1, 2, 3);
         CHECK((m.positions_at(0)[1] - expected).norm() < 1e-12);
         CHECK((m.rotations_at(0)[0].toRotationMatrix() - expected_rotation).norm() < 1e-12);
     }
@@ -50,12 +55,15 @@ TEST_CASE("each of the six rotation orders composes intrinsically in the order l
 TEST_CASE("position channels on a non-root joint replace its OFFSET", "[kinematics]") {
     const std::string text =
         "HIERARCHY\nROOT R\n{\n OFFSET 100 100 100\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
-        " JOINT A\n {\n  OFFSET 50 50 50\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-        "  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 90 1 2 3 0 0 0\n";
+        " JOINT A\n {\n  OFFSET 50 50 50\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+        "Yrotation\n"
+        "  End Site\n  {\n   OFFSET 0 1 0\n  }\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0 90 1 2 3 0 0 "
+        "0\n";
     const auto m = motion::forward_kinematics(motion::parse_bvh(text, "positions"));
     // The root has no position channels, so its OFFSET is its translation; A's channels replace its.
     CHECK((m.positions_at(0)[0] - Eigen::Vector3d(100, 100, 100)).norm() < 1e-12);
-    CHECK((m.positions_at(0)[1] - Eigen::Vector3d(103, 102, 99)).norm() < 1e-12);  // Ry(90) maps (1,2,3) to (3,2,-1)
+    CHECK((m.positions_at(0)[1] - Eigen::Vector3d(103, 102, 99)).norm() <
+          1e-12);  // Ry(90) maps (1,2,3) to (3,2,-1)
 }
 
 TEST_CASE("bone lengths stay constant over every frame of every shared file", "[kinematics][data]") {
@@ -75,7 +83,8 @@ TEST_CASE("bone lengths stay constant over every frame of every shared file", "[
                 moved_by_channels = (c.translations_at(f)[k] - c.translations_at(0)[k]).norm() > 1e-4 * unit;
             if (moved_by_channels) continue;
             for (int f = 0; f < c.frames; ++f)
-                worst = std::max(worst, std::abs((m.positions_at(f)[k] - m.positions_at(f)[parent]).norm() - rest));
+                worst = std::max(worst,
+                                 std::abs((m.positions_at(f)[k] - m.positions_at(f)[parent]).norm() - rest));
         }
         CHECK(worst < 1e-4 * unit);
     }
@@ -99,14 +108,15 @@ TEST_CASE("forward kinematics matches a product of 4x4 transforms on a real clip
 
 TEST_CASE("velocities are central differences per second, one-sided at the ends", "[kinematics]") {
     // The root moves as x = t^2 (t in seconds) at 10 fps.
-    std::string text = "HIERARCHY\nROOT R\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
-                       " End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 5\nFrame Time: 0.1\n";
+    std::string text =
+        "HIERARCHY\nROOT R\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
+        " End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 5\nFrame Time: 0.1\n";
     for (int f = 0; f < 5; ++f) text += std::to_string(0.01 * f * f) + " 0 0\n";
     const auto v = motion::velocities(motion::forward_kinematics(motion::parse_bvh(text, "quadratic")));
     const int points = 2;
-    CHECK(v[0 * points].x() == Approx(0.1));  // (x(0.1) - x(0)) / 0.1
+    CHECK(v[0 * points].x() == Approx(0.1));                                  // (x(0.1) - x(0)) / 0.1
     for (int f = 1; f < 4; ++f) CHECK(v[f * points].x() == Approx(0.2 * f));  // exact for a quadratic
-    CHECK(v[4 * points].x() == Approx(0.7));  // (x(0.4) - x(0.3)) / 0.1
+    CHECK(v[4 * points].x() == Approx(0.7));                                  // (x(0.4) - x(0.3)) / 0.1
     CHECK(v[4 * points + 1].x() == Approx(0.7));  // the end site moves with its parent
 }
 
@@ -133,7 +143,8 @@ TEST_CASE("the auto length unit scales with the file's units and ignores the pos
     CHECK(motion::auto_length_unit(c.skeleton, pelvis) == Approx(2.54 * unit).epsilon(1e-12));
 
     // Hips to the toe tip, the longest chain on the Bandai skeleton, bone by bone.
-    const auto b = motion::load_bvh(test_data::file("walk_styles/bandai_namco_2/dataset-2_walk_normal_001.bvh"));
+    const auto b =
+        motion::load_bvh(test_data::file("walk_styles/bandai_namco_2/dataset-2_walk_normal_001.bvh"));
     double leg = 0;
     for (const auto* joint : {"UpperLeg_L", "LowerLeg_L", "Foot_L", "Toes_L", "Toes_L_EndSite"})
         leg += b.skeleton.points[*b.skeleton.find(joint)].offset.norm();

@@ -55,8 +55,9 @@ TEST_CASE("a metric written as JSON reads back the same", "[metric]") {
     m.velocities.measure = motion::measure{.kind = motion::measure_kind::power, .n = 0.3};
     const std::string text = motion::metric_to_json(m);
     CHECK(motion::metric_to_json(motion::parse_metric(text, "again")) == text);
-    CHECK(motion::metric_to_json(motion::parse_metric(motion::metric_to_json(motion::default_metric()), "d")) ==
-          motion::metric_to_json(motion::default_metric()));
+    CHECK(
+        motion::metric_to_json(motion::parse_metric(motion::metric_to_json(motion::default_metric()), "d")) ==
+        motion::metric_to_json(motion::default_metric()));
 }
 
 TEST_CASE("terms left out have coefficient 0", "[metric]") {
@@ -78,10 +79,12 @@ TEST_CASE("the measures compute F", "[metric]") {
 TEST_CASE("bad metric configs get an error naming the field", "[metric]") {
     const std::vector<std::pair<std::string, std::string>> cases{
         {R"({"fps": 30, "windw_seconds": 0.3})",
-         "m.json: windw_seconds: unknown field; expected one of fps, window_seconds, length_unit, measure, terms"},
+         "m.json: windw_seconds: unknown field; expected one of fps, window_seconds, length_unit, measure, "
+         "terms"},
         {R"({"terms": {"angles": {"coefficient": 1, "wieghts": {}}}})",
          "m.json: terms.angles.wieghts: unknown field; expected one of coefficient, weights, measure"},
-        {R"({"terms": {"angle": {}}})", "m.json: terms.angle: unknown field; expected one of angles, positions, velocities"},
+        {R"({"terms": {"angle": {}}})",
+         "m.json: terms.angle: unknown field; expected one of angles, positions, velocities"},
         {R"({"terms": {"angles": {"weights": {"Head": -1}}}})",
          "m.json: terms.angles.weights.Head: expected a number >= 0, found -1"},
         {R"({"terms": {"angles": {"coefficient": -0.5}}})",
@@ -91,19 +94,23 @@ TEST_CASE("bad metric configs get an error naming the field", "[metric]") {
         {R"({"fps": "30"})", "m.json: fps: expected a number, found string \"30\""},
         {R"({"fps": 0})", "m.json: fps: expected a number > 0, found 0"},
         {R"({"window_seconds": -1})", "m.json: window_seconds: expected a number >= 0, found -1"},
-        {R"({"length_unit": "metres"})", "m.json: length_unit: expected \"auto\" or a number of file units, found \"metres\""},
+        {R"({"length_unit": "metres"})",
+         "m.json: length_unit: expected \"auto\" or a number of file units, found \"metres\""},
         {R"({"measure": {"kind": "sigmoid", "s": 10}})", "m.json: measure.c: missing; expected a number"},
         {R"({"measure": {"kind": "power"}})", "m.json: measure.n: missing; expected a number"},
         {R"({"measure": {"kind": "power", "n": 0}})", "m.json: measure.n: expected a number > 0, found 0"},
         {R"({"measure": {"kind": "cube"}})",
          "m.json: measure.kind: expected \"square\", \"abs\", \"sigmoid\" or \"power\", found \"cube\""},
         {R"({"measure": {"kind": "abs", "s": 1}})", "m.json: measure.s: unknown field; expected one of kind"},
-        {R"({"measure": {"s": 1}})", "m.json: measure.kind: missing; expected \"square\", \"abs\", \"sigmoid\" or \"power\""},
+        {R"({"measure": {"s": 1}})",
+         "m.json: measure.kind: missing; expected \"square\", \"abs\", \"sigmoid\" or \"power\""},
         {R"({"terms": {"positions": {"measure": {"kind": "sigmoid", "c": 1}}}})",
          "m.json: terms.positions.measure.s: missing; expected a number"},
         {R"({"terms": []})", "m.json: terms: expected an object, found array []"},
         {R"([1, 2])", "m.json: expected an object, found array [1,2]"},
-        {"{\n  \"fps\": 30,\n  \"terms\": {\n}", "m.json:4:2: not valid JSON: syntax error while parsing object - unexpected end of input; expected '}'"},
+        {"{\n  \"fps\": 30,\n  \"terms\": {\n}",
+         "m.json:4:2: not valid JSON: syntax error while parsing object - unexpected end of input; expected "
+         "'}'"},
     };
     for (const auto& [text, message] : cases) {
         INFO(text);
@@ -112,7 +119,8 @@ TEST_CASE("bad metric configs get an error naming the field", "[metric]") {
 }
 
 TEST_CASE("weights name joints of the skeleton; unknown names are errors", "[metric][data]") {
-    const auto c = motion::load_bvh(test_data::file("walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh"));
+    const auto c =
+        motion::load_bvh(test_data::file("walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh"));
     const int pelvis = motion::find_pelvis(c);
     auto m = motion::parse_metric(design_example, "m.json");
     const auto angles = motion::point_weights(m, motion::term_kind::angles, c.skeleton, pelvis);
@@ -128,7 +136,8 @@ TEST_CASE("weights name joints of the skeleton; unknown names are errors", "[met
                       "m.json: terms.angles.weights.Hed: unknown joint 'Hed' in this skeleton");
     m.angles.weights.erase("Hed");
     m.angles.weights["Head_EndSite"] = 1;
-    CHECK_THROWS_WITH(motion::point_weights(m, motion::term_kind::angles, c.skeleton, pelvis),
-                      "m.json: terms.angles.weights.Head_EndSite: 'Head_EndSite' is an end site, which has no rotation "
-                      "to compare");
+    CHECK_THROWS_WITH(
+        motion::point_weights(m, motion::term_kind::angles, c.skeleton, pelvis),
+        "m.json: terms.angles.weights.Head_EndSite: 'Head_EndSite' is an end site, which has no rotation "
+        "to compare");
 }

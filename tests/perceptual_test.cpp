@@ -24,7 +24,8 @@ std::string error_of(const std::string& text, bool plan = false) {
 const std::string clips4 = R"("clips": ["a", "b", "c", "d", "e"])";
 
 /// The 21 walks of the Bandai Namco dataset 2, as features for `m`, named like their files.
-std::vector<motion::frame_features> walks(const motion::metric& m, std::vector<std::string>* names = nullptr) {
+std::vector<motion::frame_features> walks(const motion::metric& m,
+                                          std::vector<std::string>* names = nullptr) {
     std::vector<motion::frame_features> out;
     for (const auto& path : test_data::all_bvh_files()) {
         if (path.parent_path().filename() != "bandai_namco_2") continue;
@@ -38,24 +39,30 @@ std::vector<motion::frame_features> walks(const motion::metric& m, std::vector<s
 
 TEST_CASE("a votes file reads as documented and bad ones name the trial and field", "[perceptual]") {
     const auto e = motion::parse_experiment("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"],
-        "chosen": ["b", "d"], "participant": "p01"}]})", "v.json");
+        "chosen": ["b", "d"], "participant": "p01"}]})",
+                                            "v.json");
     CHECK(e.trials.size() == 1);
     CHECK(e.trials[0].chosen[1] == "d");
     CHECK(e.trials[0].participant == "p01");
     CHECK(error_of("[1]") == "v.json: (top): expected an object with \"clips\" and \"trials\"");
-    CHECK(error_of("{" + clips4 + R"(, "trials": [], "notes": 1})") == "v.json: notes: unknown field; expected clips or trials");
+    CHECK(error_of("{" + clips4 + R"(, "trials": [], "notes": 1})") ==
+          "v.json: notes: unknown field; expected clips or trials");
     CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c"], "chosen": ["a", "b"]}]})") ==
           "v.json: trials[0].shown: expected 4 clip names");
-    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "x"], "chosen": ["a", "b"]}]})") ==
-          "v.json: trials[0].shown: \"x\" is not one of the clips");
-    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "c"], "chosen": ["a", "b"]}]})") ==
-          "v.json: trials[0].shown: expected four different clips");
-    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"], "chosen": ["a", "e"]}]})") ==
-          "v.json: trials[0].chosen: 'e' was not shown in this trial");
+    CHECK(
+        error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "x"], "chosen": ["a", "b"]}]})") ==
+        "v.json: trials[0].shown: \"x\" is not one of the clips");
+    CHECK(
+        error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "c"], "chosen": ["a", "b"]}]})") ==
+        "v.json: trials[0].shown: expected four different clips");
+    CHECK(
+        error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"], "chosen": ["a", "e"]}]})") ==
+        "v.json: trials[0].chosen: 'e' was not shown in this trial");
     CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"]}]})") ==
           "v.json: trials[0].chosen: expected 2 clip names");
     CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"]}]})", true) == "no error");
-    CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"], "chosen": ["a", "b"], "who": 1}]})") ==
+    CHECK(error_of("{" + clips4 +
+                   R"(, "trials": [{"shown": ["a", "b", "c", "d"], "chosen": ["a", "b"], "who": 1}]})") ==
           "v.json: trials[0].who: unknown field; expected shown, chosen or participant");
 }
 
@@ -63,13 +70,14 @@ TEST_CASE("the table counts pairs shown and chosen; pairs never shown together a
     const auto e = motion::parse_experiment("{" + clips4 + R"(, "trials": [
         {"shown": ["a", "b", "c", "d"], "chosen": ["a", "b"]},
         {"shown": ["a", "b", "c", "d"], "chosen": ["c", "a"]},
-        {"shown": ["b", "c", "d", "a"], "chosen": ["b", "a"]}]})", "v.json");
+        {"shown": ["b", "c", "d", "a"], "chosen": ["b", "a"]}]})",
+                                            "v.json");
     const auto t = motion::make_distance_table(e);
     CHECK(t.shown(0, 1) == 3);
     CHECK(t.chosen(0, 1) == 2);
     CHECK(t.distance(0, 1) == Approx(1 - 2.0 / 3));
     CHECK(t.distance(2, 0) == Approx(1 - 1.0 / 3));
-    CHECK(t.distance(2, 3) == 1);          // shown, never chosen
+    CHECK(t.distance(2, 3) == 1);         // shown, never chosen
     CHECK(std::isnan(t.distance(0, 4)));  // "e" was never shown
     CHECK(t.distance(1, 1) == 0);
 }
@@ -113,7 +121,8 @@ TEST_CASE("correlations", "[fitting]") {
     CHECK(motion::spearman_correlation({1, 2, 3, 4}, {4, 3, 2, 1}) == Approx(-1));
 }
 
-TEST_CASE("fitted to a simulated participant, the metric ranks held-out pairs as the hidden one does", "[fitting][data]") {
+TEST_CASE("fitted to a simulated participant, the metric ranks held-out pairs as the hidden one does",
+          "[fitting][data]") {
     motion::metric hidden = motion::default_metric();
     hidden.measure.kind = motion::measure_kind::abs;
     hidden.velocities.coefficient = 0;
@@ -170,6 +179,6 @@ TEST_CASE("fitted to random votes, the cross-validated fit is no better than cha
     options.starts = 20;
     const auto fit = motion::fit_metric(samples, options);
     INFO("cross-validated loss " << fit.cv_loss << ", Spearman " << fit.cv_spearman);
-    CHECK(fit.cv_loss > 0.9);                     // no better than predicting the mean
+    CHECK(fit.cv_loss > 0.9);  // no better than predicting the mean
     CHECK(std::abs(fit.cv_spearman) < 0.3);
 }

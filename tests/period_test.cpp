@@ -9,6 +9,7 @@
 #include <procedural_walk.hpp>
 
 #include "test_data.hpp"
+#include "test_motion.hpp"
 
 namespace {
 
@@ -18,7 +19,8 @@ namespace {
 double cycle_from_feet(const motion::clip& c, double fps) {
     const auto walk = motion::resample(c, fps);
     const auto world = motion::forward_kinematics(walk);
-    const auto foot = walk.skeleton.find("Foot_L") ? *walk.skeleton.find("Foot_L") : *walk.skeleton.find("LeftFoot");
+    const auto foot =
+        walk.skeleton.find("Foot_L") ? *walk.skeleton.find("Foot_L") : *walk.skeleton.find("LeftFoot");
     double low = 1e300, high = -1e300;
     for (int f = 0; f < walk.frames; ++f) {
         low = std::min(low, world.positions_at(f)[foot].y());
@@ -31,15 +33,6 @@ double cycle_from_feet(const motion::clip& c, double fps) {
         if (y0 < middle && y1 >= middle) rises.push_back(f - 1 + (middle - y0) / (y1 - y0));
     }
     return rises.size() >= 4 ? (rises.back() - rises.front()) / static_cast<double>(rises.size() - 1) : 0;
-}
-
-motion::clip turned_and_moved(motion::clip c, double yaw, double dx, double dz) {
-    const Eigen::Quaterniond turn(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()));
-    for (int f = 0; f < c.frames; ++f) {
-        c.rotations_at(f)[0] = turn * c.rotations_at(f)[0];
-        c.translations_at(f)[0] = turn * c.translations_at(f)[0] + Eigen::Vector3d(dx, 0, dz);
-    }
-    return c;
 }
 
 motion::clip bandai2(const std::string& name) {
@@ -95,7 +88,8 @@ TEST_CASE("a looping period closes its seam", "[period][data]") {
     CHECK(seam <= 1.1 * within);
 }
 
-TEST_CASE("comparing a walk with itself gives 0, and turned, moved or swapped clips the same", "[compare][data]") {
+TEST_CASE("comparing a walk with itself gives 0, and turned, moved or swapped clips the same",
+          "[compare][data]") {
     const auto m = motion::default_metric();
     const auto a = motion::make_features(bandai2("active_001"), m);
     const auto b = motion::make_features(bandai2("elderly_002"), m);
@@ -104,11 +98,13 @@ TEST_CASE("comparing a walk with itself gives 0, and turned, moved or swapped cl
     const double ba = motion::compare_clips(b, a).distance;
     CHECK(ab > 0.5);
     CHECK(ba == Approx(ab).epsilon(0.05));
-    const auto moved = motion::make_features(turned_and_moved(bandai2("elderly_002"), 2.2, -300, 900), m);
+    const auto moved =
+        motion::make_features(test_motion::turned_and_moved(bandai2("elderly_002"), 2.2, -300, 900), m);
     CHECK(motion::compare_clips(a, moved).distance == Approx(ab).epsilon(1e-4));
 }
 
-TEST_CASE("a walk against a copy of itself 10 % slower scores near 0 along a curve of slope about 1.1", "[compare][data]") {
+TEST_CASE("a walk against a copy of itself 10 % slower scores near 0 along a curve of slope about 1.1",
+          "[compare][data]") {
     const auto m = motion::default_metric();
     const auto c = bandai2("normal_002");
     motion::clip slow = motion::resample(c, c.fps() * 1.1);
@@ -128,7 +124,8 @@ TEST_CASE("a walk against a copy of itself 10 % slower scores near 0 along a cur
     CHECK(static_cast<double>(b_steps) / a_steps == Approx(1.1).margin(0.08));
 }
 
-TEST_CASE("the distance table is symmetric with zeros on the diagonal and any thread count gives the same", "[compare][data]") {
+TEST_CASE("the distance table is symmetric with zeros on the diagonal and any thread count gives the same",
+          "[compare][data]") {
     const auto m = motion::default_metric();
     std::vector<motion::frame_features> clips;
     for (const auto* name : {"active_001", "active_002", "elderly_001", "feminine_003", "normal_001"})

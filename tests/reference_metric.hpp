@@ -33,11 +33,14 @@ inline prepared_clip prepare(const motion::clip& c, const motion::metric& m) {
     return p;
 }
 
-inline Eigen::Matrix3d yaw(double theta) { return Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+inline Eigen::Matrix3d yaw(double theta) {
+    return Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
 
 /// Kovar's closed form for pair (i, j), on positions divided by each clip's unit. Returns theta
 /// and the translation in those length units.
-inline motion::floor_alignment align(const prepared_clip& a, const prepared_clip& b, const motion::metric& m, int i, int j) {
+inline motion::floor_alignment align(const prepared_clip& a, const prepared_clip& b, const motion::metric& m,
+                                     int i, int j) {
     std::vector<double> w = a.position_weights;
     bool all_zero = true;
     for (const double x : w) all_zero = all_zero && x == 0;
@@ -98,11 +101,13 @@ inline double score(const prepared_clip& a, const prepared_clip& b, const motion
         }
         if (wv[k] > 0) {
             const Eigen::Vector3d va = a.velocities[static_cast<std::size_t>(i) * s.size() + k] / a.unit;
-            const Eigen::Vector3d vb = r * (b.velocities[static_cast<std::size_t>(j) * s.size() + k] / b.unit);
+            const Eigen::Vector3d vb =
+                r * (b.velocities[static_cast<std::size_t>(j) * s.size() + k] / b.unit);
             velocities += wv[k] * fv((va - vb).norm());
         }
     }
-    return m.angles.coefficient * angles + m.positions.coefficient * positions + m.velocities.coefficient * velocities;
+    return m.angles.coefficient * angles + m.positions.coefficient * positions +
+           m.velocities.coefficient * velocities;
 }
 
 }  // namespace reference

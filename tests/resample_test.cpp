@@ -33,7 +33,8 @@ TEST_CASE("resampling to twice the rate and back returns the clip", "[resample][
 }
 
 TEST_CASE("resampled frames lie between their neighbours", "[resample][data]") {
-    const auto c = motion::load_bvh(test_data::file("walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh"));
+    const auto c =
+        motion::load_bvh(test_data::file("walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh"));
     const auto doubled = motion::resample(c, 2 * c.fps());
     for (int f = 0; f + 1 < c.frames; ++f) {
         for (int k = 0; k < c.points(); ++k) {

@@ -1,14 +1,15 @@
 // The fast tiled scoring against the reference formulas, and the metric's invariances.
 
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <motion/bvh.hpp>
 #include <motion/input_error.hpp>
 #include <motion/scoring.hpp>
-#include <cstring>
 #include <numbers>
 
 #include "reference_metric.hpp"
 #include "test_data.hpp"
+#include "test_motion.hpp"
 
 namespace {
 
@@ -29,7 +30,8 @@ motion::metric metric_with(const motion::measure& f, bool angles, bool positions
 }
 
 /// The largest |fast - reference| over the given pairs, relative to the largest reference score.
-double relative_error(const motion::clip& a, const motion::clip& b, const motion::metric& m, int row_step, int col_step) {
+double relative_error(const motion::clip& a, const motion::clip& b, const motion::metric& m, int row_step,
+                      int col_step) {
     const auto fast = motion::score_matrix(motion::make_features(a, m), motion::make_features(b, m));
     const auto ra = reference::prepare(a, m);
     const auto rb = reference::prepare(b, m);
@@ -46,25 +48,10 @@ double relative_error(const motion::clip& a, const motion::clip& b, const motion
     return worst / largest;
 }
 
-/// The clip turned by `yaw` about the vertical axis and moved by (dx, dz) on the floor.
-motion::clip turned_and_moved(motion::clip c, double yaw, double dx, double dz) {
-    const Eigen::Quaterniond turn(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()));
-    for (int f = 0; f < c.frames; ++f) {
-        c.rotations_at(f)[0] = turn * c.rotations_at(f)[0];
-        c.translations_at(f)[0] = turn * c.translations_at(f)[0] + Eigen::Vector3d(dx, 0, dz);
-    }
-    return c;
-}
-
-motion::clip scaled(motion::clip c, double factor) {
-    for (auto& p : c.skeleton.points) p.offset *= factor;
-    for (auto& t : c.translations) t *= factor;
-    return c;
-}
-
 }  // namespace
 
-TEST_CASE("the fast scores match the reference for each measure and each term alone and together", "[scoring][data]") {
+TEST_CASE("the fast scores match the reference for each measure and each term alone and together",
+          "[scoring][data]") {
     const auto a = bandai("active_001");
     const auto b = bandai("angry_002");
     const std::vector<std::pair<const char*, motion::measure>> measures{
@@ -73,8 +60,8 @@ TEST_CASE("the fast scores match the reference for each measure and each term al
         {"sigmoid", {motion::measure_kind::sigmoid, 10, 0.2}},
         {"power", {.kind = motion::measure_kind::power, .n = 0.5}},
     };
-    const std::vector<std::array<bool, 3>> term_sets{{true, false, false}, {false, true, false}, {false, false, true},
-                                                     {true, true, true}};
+    const std::vector<std::array<bool, 3>> term_sets{
+        {true, false, false}, {false, true, false}, {false, false, true}, {true, true, true}};
     for (const auto& [name, f] : measures)
         for (const auto& terms : term_sets) {
             INFO(name << " angles " << terms[0] << " positions " << terms[1] << " velocities " << terms[2]);
@@ -102,13 +89,15 @@ TEST_CASE("a clip scored against itself is 0 on the diagonal", "[scoring][data]"
     CHECK(scores.diagonal().cwiseAbs().maxCoeff() < 1e-2);
 }
 
-TEST_CASE("turning a clip about the vertical and moving it on the floor leaves every score unchanged", "[scoring][data]") {
+TEST_CASE("turning a clip about the vertical and moving it on the floor leaves every score unchanged",
+          "[scoring][data]") {
     const auto m = metric_with({motion::measure_kind::sigmoid, 10, 0.2}, true, true, true);
     const auto a = motion::make_features(bandai("active_001"), m);
     const auto b = bandai("childish_001");
     const auto original = motion::score_matrix(a, motion::make_features(b, m));
     for (const double yaw : {0.7, -2.9, std::numbers::pi}) {
-        const auto moved = motion::score_matrix(a, motion::make_features(turned_and_moved(b, yaw, 350, -1200), m));
+        const auto moved = motion::score_matrix(
+            a, motion::make_features(test_motion::turned_and_moved(b, yaw, 350, -1200), m));
         CHECK((moved - original).cwiseAbs().maxCoeff() < 1e-4 * original.maxCoeff());
     }
 }
@@ -118,21 +107,24 @@ TEST_CASE("the same motion in other units scores the same with the auto length u
     const auto a = bandai("active_001");
     const auto b = bandai("active_002");
     const auto original = motion::score_matrix(motion::make_features(a, m), motion::make_features(b, m));
-    const auto inches = motion::score_matrix(motion::make_features(scaled(a, 2.54), m), motion::make_features(scaled(b, 2.54), m));
+    const auto inches = motion::score_matrix(motion::make_features(test_motion::scaled(a, 2.54), m),
+                                             motion::make_features(test_motion::scaled(b, 2.54), m));
     CHECK((inches - original).cwiseAbs().maxCoeff() < 1e-4 * original.maxCoeff());
     // With a fixed unit the positions term does change.
     auto fixed = m;
     fixed.length_unit = 100;
-    const auto fixed_cm = motion::score_matrix(motion::make_features(a, fixed), motion::make_features(b, fixed));
+    const auto fixed_cm =
+        motion::score_matrix(motion::make_features(a, fixed), motion::make_features(b, fixed));
     const auto fixed_inches =
-        motion::score_matrix(motion::make_features(scaled(a, 2.54), fixed), motion::make_features(scaled(b, 2.54), fixed));
+        motion::score_matrix(motion::make_features(test_motion::scaled(a, 2.54), fixed),
+                             motion::make_features(test_motion::scaled(b, 2.54), fixed));
     CHECK((fixed_inches - fixed_cm).cwiseAbs().maxCoeff() > 0.1 * fixed_cm.maxCoeff());
 }
 
 TEST_CASE("the solved alignment is a minimum of the weighted floor error", "[alignment][data]") {
     const motion::metric m = motion::default_metric();
     const auto a = bandai("proud_001");
-    const auto b = turned_and_moved(bandai("sad_001"), 1.1, 40, 70);
+    const auto b = test_motion::turned_and_moved(bandai("sad_001"), 1.1, 40, 70);
     const auto fa = motion::make_features(a, m);
     const auto fb = motion::make_features(b, m);
     const auto ra = reference::prepare(a, m);
@@ -145,13 +137,15 @@ TEST_CASE("the solved alignment is a minimum of the weighted floor error", "[ali
             if (i + dt < 0 || j + dt < 0 || i + dt >= ra.clip.frames || j + dt >= rb.clip.frames) continue;
             for (int k = 1; k < ra.clip.points(); ++k) {
                 const Eigen::Vector3d p = ra.world.positions_at(i + dt)[k];
-                const Eigen::Vector3d q = reference::yaw(t.theta) * rb.world.positions_at(j + dt)[k] + Eigen::Vector3d(t.x0, 0, t.z0);
+                const Eigen::Vector3d q = reference::yaw(t.theta) * rb.world.positions_at(j + dt)[k] +
+                                          Eigen::Vector3d(t.x0, 0, t.z0);
                 e += std::pow(p.x() - q.x(), 2) + std::pow(p.z() - q.z(), 2);
             }
         }
         return e;
     };
-    for (const auto& [i, j] : std::vector<std::pair<int, int>>{{0, 0}, {20, 50}, {70, 3}, {a.frames - 1, 10}, {100, 130}}) {
+    for (const auto& [i, j] :
+         std::vector<std::pair<int, int>>{{0, 0}, {20, 50}, {70, 3}, {a.frames - 1, 10}, {100, 130}}) {
         INFO(i << ", " << j);
         const auto best = motion::align_frames(fa, fb, i, j);
         const double e0 = error(i, j, best);
@@ -172,7 +166,7 @@ TEST_CASE("a clip aligned with a turned and moved copy of itself recovers the mo
     const motion::metric m = motion::default_metric();
     const auto a = bandai("proud_001");
     const auto fa = motion::make_features(a, m);
-    const auto fb = motion::make_features(turned_and_moved(a, 0.8, 120, -35), m);
+    const auto fb = motion::make_features(test_motion::turned_and_moved(a, 0.8, 120, -35), m);
     const auto t = motion::align_frames(fa, fb, 40, 40);
     CHECK(t.theta == Approx(-0.8).margin(1e-6));  // B is turned back by -0.8
     const Eigen::Vector3d back = reference::yaw(t.theta) * Eigen::Vector3d(120, 0, -35);
@@ -180,7 +174,8 @@ TEST_CASE("a clip aligned with a turned and moved copy of itself recovers the mo
     CHECK(t.z0 == Approx(-back.z()).margin(1e-4));
 }
 
-TEST_CASE("scores are the same bytes for any thread count, and each tile is visited once", "[scoring][data]") {
+TEST_CASE("scores are the same bytes for any thread count, and each tile is visited once",
+          "[scoring][data]") {
     const auto m = metric_with({motion::measure_kind::sigmoid, 10, 0.2}, true, true, true);
     const auto a = motion::make_features(bandai("musical_001"), m);
     const auto b = motion::make_features(bandai("not-confident_001"), m);
@@ -190,15 +185,16 @@ TEST_CASE("scores are the same bytes for any thread count, and each tile is visi
         CHECK(std::memcmp(one.data(), many.data(), sizeof(float) * one.size()) == 0);
     }
     Eigen::MatrixXi visits = Eigen::MatrixXi::Zero(a.frames, b.frames);
-    motion::score_tiles(a, b, {.tile_size = 50, .threads = 2, .halo = 3}, [&](const motion::score_tile& tile) {
-        CHECK(tile.row_begin == std::max(0, tile.core_row_begin - 3));
-        CHECK(tile.col_end == std::min(b.frames, tile.core_col_end + 3));
-        for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
-            for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) ++visits(i, j);
-        for (int i = tile.row_begin; i < tile.row_end; ++i)
-            for (int j = tile.col_begin; j < tile.col_end; ++j)
-                CHECK(tile.at(i, j) == Approx(one(i, j)).epsilon(1e-5).margin(1e-6));
-    });
+    motion::score_tiles(a, b, {.tile_size = 50, .threads = 2, .halo = 3},
+                        [&](const motion::score_tile& tile) {
+                            CHECK(tile.row_begin == std::max(0, tile.core_row_begin - 3));
+                            CHECK(tile.col_end == std::min(b.frames, tile.core_col_end + 3));
+                            for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
+                                for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) ++visits(i, j);
+                            for (int i = tile.row_begin; i < tile.row_end; ++i)
+                                for (int j = tile.col_begin; j < tile.col_end; ++j)
+                                    CHECK(tile.at(i, j) == Approx(one(i, j)).epsilon(1e-5).margin(1e-6));
+                        });
     CHECK(visits.minCoeff() == 1);
     CHECK(visits.maxCoeff() == 1);
 }
@@ -207,14 +203,16 @@ TEST_CASE("clips that cannot be compared get a clear error", "[scoring][data]") 
     const auto m = motion::default_metric();
     const auto bandai_walk = motion::make_features(bandai("active_001"), m);
     const auto cmu = motion::make_features(motion::load_bvh(test_data::file("cmu/131_01.bvh")), m);
-    CHECK_THROWS_WITH(motion::score_matrix(bandai_walk, cmu),
-                      "131_01: its skeleton differs from dataset-1_walk_active_001's; clips of different skeletons cannot "
-                      "be compared");
+    CHECK_THROWS_WITH(
+        motion::score_matrix(bandai_walk, cmu),
+        "131_01: its skeleton differs from dataset-1_walk_active_001's; clips of different skeletons cannot "
+        "be compared");
     auto own_rate = m;
     own_rate.fps.reset();
     const auto slow = motion::make_features(bandai("active_001"), own_rate);
     const auto fast = motion::make_features(motion::resample(bandai("active_002"), 60), own_rate);
-    CHECK_THROWS_WITH(motion::score_matrix(slow, fast),
-                      "dataset-1_walk_active_002: its frame rate differs from dataset-1_walk_active_001's; set the "
-                      "metric's fps to score clips of different rates");
+    CHECK_THROWS_WITH(
+        motion::score_matrix(slow, fast),
+        "dataset-1_walk_active_002: its frame rate differs from dataset-1_walk_active_001's; set the "
+        "metric's fps to score clips of different rates");
 }

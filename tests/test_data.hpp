@@ -10,9 +10,13 @@
 
 namespace test_data {
 
-inline std::filesystem::path root() { return MOTION_DATA_DIR; }
+inline std::filesystem::path root() {
+    return MOTION_DATA_DIR;
+}
 
-inline std::filesystem::path file(const std::string& relative) { return root() / relative; }
+inline std::filesystem::path file(const std::string& relative) {
+    return root() / relative;
+}
 
 /// Every .bvh file under the data folder, sorted, so test order is stable.
 inline std::vector<std::filesystem::path> all_bvh_files() {

@@ -27,7 +27,8 @@ double brute_force(const Eigen::MatrixXf& grid, int slope_limit) {
     const auto extend = [&](auto&& self, double cost) -> void {
         const auto [r, c] = path.back();
         if (r == grid.rows() - 1 && c == grid.cols() - 1) {
-            if (valid(path, static_cast<int>(grid.rows()), static_cast<int>(grid.cols()), slope_limit)) best = std::min(best, cost);
+            if (valid(path, static_cast<int>(grid.rows()), static_cast<int>(grid.cols()), slope_limit))
+                best = std::min(best, cost);
             return;
         }
         for (const auto& [dr, dc] : {std::pair{1, 1}, {0, 1}, {1, 0}}) {

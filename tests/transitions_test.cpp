@@ -12,18 +12,24 @@
 namespace {
 
 motion::clip walk(const std::string& name) {
-    return motion::load_bvh(test_data::file("locomotion/bandai_namco_2_normal/dataset-2_walk_normal_" + name + ".bvh"));
+    return motion::load_bvh(
+        test_data::file("locomotion/bandai_namco_2_normal/dataset-2_walk_normal_" + name + ".bvh"));
 }
 
 }  // namespace
 
-TEST_CASE("two copies of one real clip have transitions between equal frames at cost near 0", "[transitions][data]") {
+TEST_CASE("two copies of one real clip have transitions between equal frames at cost near 0",
+          "[transitions][data]") {
     const auto m = motion::default_metric();
     const auto a = motion::make_features(walk("004"), m);
     auto copy = walk("004");
     copy.name = "copy";
     const auto b = motion::make_features(copy, m);
-    const auto result = motion::find_transition_candidates({a, b}, {.threshold = std::nullopt, .percentile = 2, .radius = 1, .blend_half = 4, .cap_per_pair = std::nullopt});
+    const auto result = motion::find_transition_candidates({a, b}, {.threshold = std::nullopt,
+                                                                    .percentile = 2,
+                                                                    .radius = 1,
+                                                                    .blend_half = 4,
+                                                                    .cap_per_pair = std::nullopt});
     // Between the copies the diagonal is a valley of zeros up to rounding: its minima are
     // transitions at cost ~0, and nothing else comes near 0 (other steps of the gait cycle do
     // make transitions, at a real cost).
@@ -118,7 +124,8 @@ TEST_CASE("a placed pose shows the clip's frame moved by the placement", "[blend
         for (int f = 0; f < c.frames; f += 7)
             for (int k = 0; k < c.points(); ++k)
                 if (c.skeleton.is_at_or_below(k, pelvis))
-                    CHECK((moved.positions_at(f)[k] - where.apply(original.positions_at(f)[k])).norm() < 1e-9);
+                    CHECK((moved.positions_at(f)[k] - where.apply(original.positions_at(f)[k])).norm() <
+                          1e-9);
     }
 }
 

@@ -16,7 +16,9 @@ Eigen::Quaterniond about(int axis, double angle_degrees) {
 
 }  // namespace
 
-double cycle_seconds(const walk_style& style) { return 2 * style.step_length / style.speed; }
+double cycle_seconds(const walk_style& style) {
+    return 2 * style.step_length / style.speed;
+}
 
 motion::skeleton demo_skeleton() {
     motion::skeleton s;
@@ -75,7 +77,7 @@ motion::clip make_walk(const walk_style& style, std::string name) {
 
     const double cycle = cycle_seconds(style);
     const double hip_swing = 12 + 14 * style.step_length;  // longer steps swing the legs further
-    Eigen::Vector2d ground{0, 0};                           // hips over the floor (x, z), cm
+    Eigen::Vector2d ground{0, 0};                          // hips over the floor (x, z), cm
     for (int f = 0; f < c.frames; ++f) {
         const double t = f * c.frame_time;
         const double phase = 2 * std::numbers::pi * t / cycle;
@@ -91,7 +93,8 @@ motion::clip make_walk(const walk_style& style, std::string name) {
 
         const double sway = 2.5 * s;  // the hips shift over the supporting foot
         const double h = heading * degrees;
-        translation[index("Hips")] = {ground.x() + sway * std::cos(h), 95 + style.bounce * std::cos(2 * phase),
+        translation[index("Hips")] = {ground.x() + sway * std::cos(h),
+                                      95 + style.bounce * std::cos(2 * phase),
                                       ground.y() - sway * std::sin(h)};
         const double pelvis_yaw = 6 * s;
         rotation[index("Hips")] = about(1, heading + pelvis_yaw) * about(0, 3);
@@ -102,7 +105,8 @@ motion::clip make_walk(const walk_style& style, std::string name) {
         for (const double side : {1.0, -1.0}) {
             const std::string prefix = side > 0 ? "Left" : "Right";
             const double leg_phase = side > 0 ? phase : phase + std::numbers::pi;
-            const double hip = -hip_swing * std::sin(leg_phase);   // negative X rotation swings the leg forward
+            const double hip =
+                -hip_swing * std::sin(leg_phase);  // negative X rotation swings the leg forward
             const double knee = 5 + 30 * std::pow(std::max(0.0, std::sin(leg_phase + 0.6)), 2);
             const double ankle = -8 * std::sin(leg_phase - 0.4);
             rotation[index((prefix + "UpLeg").c_str())] = about(0, hip) * about(2, side * 2);
@@ -110,7 +114,8 @@ motion::clip make_walk(const walk_style& style, std::string name) {
             rotation[index((prefix + "Foot").c_str())] = about(0, ankle);
             const double arm = style.arm_swing * std::sin(leg_phase);  // opposite to the leg on its side
             rotation[index((prefix + "Arm").c_str())] = about(2, side * 6) * about(0, arm);
-            rotation[index((prefix + "ForeArm").c_str())] = about(0, -12 - 0.4 * style.arm_swing * (1 + std::sin(leg_phase)));
+            rotation[index((prefix + "ForeArm").c_str())] =
+                about(0, -12 - 0.4 * style.arm_swing * (1 + std::sin(leg_phase)));
         }
     }
     return c;

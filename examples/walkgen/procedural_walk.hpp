@@ -8,14 +8,14 @@
 namespace walkgen {
 
 struct walk_style {
-    double speed = 1.3;          ///< metres per second along the path
-    double step_length = 0.65;   ///< metres per step; a gait cycle is two steps
-    double arm_swing = 25;       ///< degrees, amplitude of the shoulder swing
-    double bounce = 3;           ///< centimetres, amplitude of the hips' vertical motion
-    double turn_rate = 0;        ///< degrees per second of heading change (positive: to the left)
+    double speed = 1.3;         ///< metres per second along the path
+    double step_length = 0.65;  ///< metres per step; a gait cycle is two steps
+    double arm_swing = 25;      ///< degrees, amplitude of the shoulder swing
+    double bounce = 3;          ///< centimetres, amplitude of the hips' vertical motion
+    double turn_rate = 0;       ///< degrees per second of heading change (positive: to the left)
     double fps = 30;
     double seconds = 4;
-    double heading = 0;          ///< degrees, initial heading about Y
+    double heading = 0;  ///< degrees, initial heading about Y
 };
 
 /// Seconds per gait cycle: 2 * step_length / speed.

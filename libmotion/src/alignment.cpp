@@ -10,7 +10,9 @@ Eigen::Quaterniond floor_alignment::rotation() const {
     return Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()));
 }
 
-Eigen::Vector3d floor_alignment::apply(const Eigen::Vector3d& p) const { return rotation() * p + Eigen::Vector3d(x0, 0, z0); }
+Eigen::Vector3d floor_alignment::apply(const Eigen::Vector3d& p) const {
+    return rotation() * p + Eigen::Vector3d(x0, 0, z0);
+}
 
 floor_alignment floor_alignment::after(const floor_alignment& inner) const {
     const Eigen::Vector3d shift = apply(Eigen::Vector3d(inner.x0, 0, inner.z0));

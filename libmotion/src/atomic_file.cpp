@@ -6,7 +6,8 @@
 
 namespace motion {
 
-void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write) {
     // A random suffix keeps two processes writing the same output from clobbering each other's
     // temporary file; the rename is atomic on one filesystem.
     std::random_device entropy;
@@ -25,7 +26,9 @@ void write_file_atomically(const std::filesystem::path& path, const std::functio
         out.close();
         std::error_code error;
         std::filesystem::rename(temporary, path, error);
-        if (error) throw input_error(path.string(), "cannot rename the finished file into place: " + error.message());
+        if (error)
+            throw input_error(path.string(),
+                              "cannot rename the finished file into place: " + error.message());
     } catch (...) {
         discard();
         throw;

@@ -43,8 +43,8 @@ std::vector<pose> blend_along(const clip& a, const floor_alignment& where_a, con
     std::vector<pose> frames;
     const int k = static_cast<int>(curve.size());
     for (int p = 0; p < k; ++p)
-        frames.push_back(blend_poses(placed_pose(a, curve[p].first, where_a, pelvis), placed_pose(b, curve[p].second, where_b, pelvis),
-                                     blend_weight(p, k)));
+        frames.push_back(blend_poses(placed_pose(a, curve[p].first, where_a, pelvis),
+                                     placed_pose(b, curve[p].second, where_b, pelvis), blend_weight(p, k)));
     return frames;
 }
 

@@ -29,7 +29,7 @@ struct token {
 /// Splits BVH text into whitespace-separated words, with their line and column (from 1).
 /// CR, tabs and spaces are all whitespace, so CRLF files and any indentation read the same.
 class tokenizer {
-public:
+  public:
     explicit tokenizer(std::string_view text) : text_(text) {}
 
     /// The next word, or an empty token at the end of the text.
@@ -49,8 +49,10 @@ public:
     std::size_t remaining() const { return text_.size() - pos_; }
     int line() const { return line_; }
 
-private:
-    static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
+  private:
+    static bool is_space(char c) {
+        return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+    }
     void advance() {
         if (text_[pos_] == '\n') {
             ++line_;
@@ -99,21 +101,27 @@ std::string_view channel_name(channel c) {
     return names[static_cast<int>(c)];
 }
 
-bool is_rotation(channel c) { return c >= channel::x_rotation; }
-int axis_of(channel c) { return static_cast<int>(c) % 3; }
+bool is_rotation(channel c) {
+    return c >= channel::x_rotation;
+}
+int axis_of(channel c) {
+    return static_cast<int>(c) % 3;
+}
 
 /// Parses a finite decimal number (a leading '+' allowed, as some exporters write one).
 std::optional<double> parse_number(std::string_view word) {
     if (!word.empty() && word.front() == '+') word.remove_prefix(1);
     double value = 0;
     const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
-    if (error != std::errc{} || end != word.data() + word.size() || !std::isfinite(value)) return std::nullopt;
+    if (error != std::errc{} || end != word.data() + word.size() || !std::isfinite(value))
+        return std::nullopt;
     return value;
 }
 
 class bvh_parser {
-public:
-    bvh_parser(std::string_view text, std::string name) : tokens_(text), text_(text), name_(std::move(name)) {}
+  public:
+    bvh_parser(std::string_view text, std::string name)
+        : tokens_(text), text_(text), name_(std::move(name)) {}
 
     clip parse() {
         check_text();
@@ -128,7 +136,7 @@ public:
         return result;
     }
 
-private:
+  private:
     [[noreturn]] void fail(const token& at, const std::string& message) const {
         throw input_error(name_, at.line, at.column, message);
     }
@@ -147,7 +155,8 @@ private:
     token expect_word(std::string_view word) {
         const token t = tokens_.next();
         if (t.text != word) {
-            const std::string shown = (word == "{" || word == "}") ? "'" + std::string(word) + "'" : std::string(word);
+            const std::string shown =
+                (word == "{" || word == "}") ? "'" + std::string(word) + "'" : std::string(word);
             fail(t, "expected " + shown + ", found " + quoted(t.text));
         }
         return t;
@@ -168,9 +177,11 @@ private:
     }
 
     int add_point(skeleton& s, std::string name, int parent, bool end_site, const token& at) {
-        if (s.size() >= max_points) fail(at, "more than " + std::to_string(max_points) + " joints and end sites");
+        if (s.size() >= max_points)
+            fail(at, "more than " + std::to_string(max_points) + " joints and end sites");
         if (const auto first = first_line_.find(name); first != first_line_.end())
-            fail(at, "duplicate joint name '" + name + "' (first at line " + std::to_string(first->second) + ")");
+            fail(at,
+                 "duplicate joint name '" + name + "' (first at line " + std::to_string(first->second) + ")");
         first_line_.emplace(name, at.line);
         skeleton_point p;
         p.name = std::move(name);
@@ -182,7 +193,8 @@ private:
 
     void parse_offset(skeleton_point& p) {
         expect_word("OFFSET");
-        for (int axis = 0; axis < 3; ++axis) p.offset[axis] = expect_number(std::string("OFFSET ") + "xyz"[axis]);
+        for (int axis = 0; axis < 3; ++axis)
+            p.offset[axis] = expect_number(std::string("OFFSET ") + "xyz"[axis]);
     }
 
     void parse_channels(skeleton_point& p) {
@@ -195,11 +207,13 @@ private:
             const token t = tokens_.next();
             const auto c = channel_from_name(t.text);
             if (!c)
-                fail(t, "expected a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation or "
-                        "Zrotation), found " +
-                            quoted(t.text));
+                fail(t,
+                     "expected a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation or "
+                     "Zrotation), found " +
+                         quoted(t.text));
             if (std::find(p.channels.begin(), p.channels.end(), *c) != p.channels.end())
-                fail(t, "channel " + std::string(channel_name(*c)) + " listed twice for joint '" + p.name + "'");
+                fail(t,
+                     "channel " + std::string(channel_name(*c)) + " listed twice for joint '" + p.name + "'");
             p.channels.push_back(*c);
         }
     }
@@ -237,13 +251,15 @@ private:
                 parse_offset(s.points.back());
                 expect_word("}");
             } else if (t.text.empty()) {
-                fail(t, "unexpected end of file; expected '}' to close joint '" + s.points[open.back().index].name + "'");
+                fail(t, "unexpected end of file; expected '}' to close joint '" +
+                            s.points[open.back().index].name + "'");
             } else {
-                fail(t, "expected JOINT, End Site or '}' in joint '" + s.points[open.back().index].name + "', found " +
-                            quoted(t.text));
+                fail(t, "expected JOINT, End Site or '}' in joint '" + s.points[open.back().index].name +
+                            "', found " + quoted(t.text));
             }
         }
-        if (s.channel_count() == 0) throw input_error(name_, tokens_.line(), 0, "the hierarchy has no channels");
+        if (s.channel_count() == 0)
+            throw input_error(name_, tokens_.line(), 0, "the hierarchy has no channels");
     }
 
     void parse_motion(clip& c) {
@@ -263,8 +279,8 @@ private:
         // Every value takes at least two bytes (a digit and a separator), so the text bounds the
         // frame count before anything is allocated for it.
         if (*count * channels * 2 > static_cast<double>(tokens_.remaining()) + 1)
-            fail(count_token, "Frames: " + std::string(count_token.text) + " frames of " + std::to_string(channels) +
-                                  " values cannot fit in the rest of the file");
+            fail(count_token, "Frames: " + std::string(count_token.text) + " frames of " +
+                                  std::to_string(channels) + " values cannot fit in the rest of the file");
         c.frames = static_cast<int>(*count);
         c.frame_time = *frame_time;
 
@@ -275,23 +291,27 @@ private:
         token t = tokens_.next();
         for (int frame = 0; frame < c.frames; ++frame) {
             if (t.text.empty())
-                fail(t, "the data ends after " + std::to_string(frame) + " frames; Frames: says " + std::to_string(c.frames));
+                fail(t, "the data ends after " + std::to_string(frame) + " frames; Frames: says " +
+                            std::to_string(c.frames));
             const int line = t.line;
             const int column = t.column;
             int n = 0;
             for (; !t.text.empty() && t.line == line; t = tokens_.next(), ++n) {
                 const auto value = parse_number(t.text);
-                if (!value) fail(t, "expected a number in frame " + std::to_string(frame) + ", found " + quoted(t.text));
+                if (!value)
+                    fail(t,
+                         "expected a number in frame " + std::to_string(frame) + ", found " + quoted(t.text));
                 if (n < channels) values[n] = *value;
             }
             if (n != channels)
                 throw input_error(name_, line, column,
-                                  "frame " + std::to_string(frame) + " has " + std::to_string(n) + " values, expected " +
-                                      std::to_string(channels));
+                                  "frame " + std::to_string(frame) + " has " + std::to_string(n) +
+                                      " values, expected " + std::to_string(channels));
             store_frame(c, frame, values);
         }
         if (!t.text.empty())
-            fail(t, "more frame lines than Frames: says (" + std::to_string(c.frames) + "); expected end of file");
+            fail(t, "more frame lines than Frames: says (" + std::to_string(c.frames) +
+                        "); expected end of file");
     }
 
     static void store_frame(clip& c, int frame, const std::vector<double>& values) {
@@ -323,12 +343,13 @@ private:
 
 void write_number(std::ostream& out, double value) {
     std::array<char, 64> buffer{};
-    const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value,
-                                            std::chars_format::fixed, 6);
+    const auto [end, error] =
+        std::to_chars(buffer.data(), buffer.data() + buffer.size(), value, std::chars_format::fixed, 6);
     out.write(buffer.data(), end - buffer.data());
 }
 
-void write_joint(const clip& c, int k, int depth, const std::vector<std::vector<int>>& children, std::ostream& out) {
+void write_joint(const clip& c, int k, int depth, const std::vector<std::vector<int>>& children,
+                 std::ostream& out) {
     const auto& p = c.skeleton.points[k];
     const std::string indent(static_cast<std::size_t>(depth) * 2, ' ');
     if (p.end_site)
@@ -369,7 +390,9 @@ std::array<int, 3> rotation_axes(const skeleton_point& p) {
 
 }  // namespace
 
-clip parse_bvh(std::string_view text, std::string name) { return bvh_parser(text, std::move(name)).parse(); }
+clip parse_bvh(std::string_view text, std::string name) {
+    return bvh_parser(text, std::move(name)).parse();
+}
 
 clip load_bvh(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
@@ -404,7 +427,8 @@ void write_bvh(const clip& c, std::ostream& out) {
             const auto& p = s.points[k];
             if (p.channels.empty()) continue;
             const Eigen::Vector3d degrees =
-                detail::quaternion_to_euler(rotations[k], axes[k], rotation_channel_count(p) < 3) * (180.0 / std::numbers::pi);
+                detail::quaternion_to_euler(rotations[k], axes[k], rotation_channel_count(p) < 3) *
+                (180.0 / std::numbers::pi);
             int rotation_index = 0;
             for (const channel ch : p.channels) {
                 if (!first) out << ' ';

@@ -10,8 +10,9 @@ clip_comparison compare_periods(const frame_features& a, const gait_period& peri
                                 const gait_period& period_b, int slope_limit) {
     const int rows = period_a.period_frames, cols = period_b.period_frames;
     if (std::max(rows, cols) - 1 > slope_limit * std::min(rows, cols))
-        throw input_error(b.name, "its period (" + std::to_string(cols) + " frames) is too unlike " + a.name + "'s (" +
-                                      std::to_string(rows) + ") for a blending curve with slope limit " +
+        throw input_error(b.name, "its period (" + std::to_string(cols) + " frames) is too unlike " + a.name +
+                                      "'s (" + std::to_string(rows) +
+                                      ") for a blending curve with slope limit " +
                                       std::to_string(slope_limit));
     clip_comparison result;
     result.period_a = period_a;
@@ -29,7 +30,8 @@ clip_comparison compare_periods(const frame_features& a, const gait_period& peri
             result.distance = mean;
             result.curve.clear();
             for (const auto& [p, q] : curve)
-                result.curve.emplace_back(period_a.start_frame + p, period_b.start_frame + (q + offset) % cols);
+                result.curve.emplace_back(period_a.start_frame + p,
+                                          period_b.start_frame + (q + offset) % cols);
         }
     }
     result.start_a = result.curve.front().first;
@@ -53,7 +55,8 @@ Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, in
     Eigen::MatrixXd table = Eigen::MatrixXd::Zero(n, n);
     parallel_for(pairs.size(), threads, [&](std::size_t k) {
         const auto [a, b] = pairs[k];
-        table(a, b) = table(b, a) = compare_periods(clips[a], periods[a], clips[b], periods[b], slope_limit).distance;
+        table(a, b) = table(b, a) =
+            compare_periods(clips[a], periods[a], clips[b], periods[b], slope_limit).distance;
     });
     return table;
 }

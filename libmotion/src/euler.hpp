@@ -22,7 +22,8 @@ inline Eigen::Vector3d quaternion_to_euler(const Eigen::Quaterniond& q, const st
     const double gamma = std::atan2(-s * r(i, j), r(i, i));
     if (last_axis_unused && std::abs(gamma) > std::numbers::pi / 2) {
         const auto wrap = [](double angle) { return std::remainder(angle, 2 * std::numbers::pi); };
-        return {wrap(alpha + std::numbers::pi), wrap(std::numbers::pi - beta), wrap(gamma + std::numbers::pi)};
+        return {wrap(alpha + std::numbers::pi), wrap(std::numbers::pi - beta),
+                wrap(gamma + std::numbers::pi)};
     }
     return {alpha, beta, gamma};
 }

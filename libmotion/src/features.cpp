@@ -16,7 +16,8 @@ std::vector<int> nonzero(const std::vector<double>& weights) {
 }
 
 /// Sets up a term's point list and weights (coefficient folded in) and sizes its tracks.
-void prepare_points(weighted_points& out, const std::vector<double>& weights, double coefficient, int frames) {
+void prepare_points(weighted_points& out, const std::vector<double>& weights, double coefficient,
+                    int frames) {
     out.points = coefficient > 0 ? nonzero(weights) : std::vector<int>{};
     const int n = static_cast<int>(out.points.size());
     out.weights.resize(n);
@@ -24,7 +25,8 @@ void prepare_points(weighted_points& out, const std::vector<double>& weights, do
     for (auto* track : {&out.x, &out.y, &out.z}) track->setZero(n, frames + track_padding);
 }
 
-void store(weighted_points& out, int frame, std::span<const Eigen::Vector3d> values, const Eigen::Vector3d& shift, double unit) {
+void store(weighted_points& out, int frame, std::span<const Eigen::Vector3d> values,
+           const Eigen::Vector3d& shift, double unit) {
     for (std::size_t p = 0; p < out.points.size(); ++p) {
         const Eigen::Vector3d v = (values[out.points[p]] - shift) / unit;
         const auto row = static_cast<Eigen::Index>(p);
@@ -77,7 +79,8 @@ frame_features make_features(const clip& original, const metric& m) {
     // The cloud is weighted like the positions term, or uniformly where that gives no weight.
     std::vector<double> cloud_weights = position_weights;
     if (nonzero(cloud_weights).empty())
-        for (int k = 0; k < c.points(); ++k) cloud_weights[k] = c.skeleton.is_at_or_below(k, out.pelvis) ? 1.0 : 0.0;
+        for (int k = 0; k < c.points(); ++k)
+            cloud_weights[k] = c.skeleton.is_at_or_below(k, out.pelvis) ? 1.0 : 0.0;
     out.cloud_points = nonzero(cloud_weights);
     const auto cloud = static_cast<Eigen::Index>(out.cloud_points.size());
     out.cloud_weights.resize(cloud);
@@ -90,7 +93,8 @@ frame_features make_features(const clip& original, const metric& m) {
 
     // The pelvis is compared by its world rotation (turned by the alignment), the rest locally.
     const bool angles_on = m.angles.coefficient > 0;
-    out.pelvis_weight = angles_on ? static_cast<float>(m.angles.coefficient * angle_weights[out.pelvis]) : 0.0f;
+    out.pelvis_weight =
+        angles_on ? static_cast<float>(m.angles.coefficient * angle_weights[out.pelvis]) : 0.0f;
     out.pelvis_rotation.setZero(4, c.frames + track_padding);
     auto& rotations = out.local_rotations;
     for (const int k : angles_on ? nonzero(angle_weights) : std::vector<int>{}) {
@@ -112,7 +116,8 @@ frame_features make_features(const clip& original, const metric& m) {
     const auto store_velocity = [&](int f) {  // needs frames f - 1 (or f) to f + 1 (or f)
         const int before = std::max(f - 1, 0), after = std::min(f + 1, c.frames - 1);
         if (after > before)
-            for (int k = 0; k < c.points(); ++k) velocity[k] = (at(after)[k] - at(before)[k]) / ((after - before) * c.frame_time);
+            for (int k = 0; k < c.points(); ++k)
+                velocity[k] = (at(after)[k] - at(before)[k]) / ((after - before) * c.frame_time);
         store(out.velocities, f, velocity, Eigen::Vector3d::Zero(), out.unit);
     };
     const Eigen::Vector3d shift(out.centre.x(), 0, out.centre.y());

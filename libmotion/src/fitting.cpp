@@ -22,7 +22,9 @@ double uniform(std::mt19937_64& random, double low, double high) {
 /// The differences of one frame pair, per term and scored point, as the frame metric sees them.
 void sample_pair(const frame_features& a, const frame_features& b, int i, int j, fit_samples::pair& out) {
     const detail::floor_fit t = detail::fit_frames(a, b, i, j);
-    const auto distance = [](double dx, double dy, double dz) { return static_cast<float>(std::sqrt(dx * dx + dy * dy + dz * dz)); };
+    const auto distance = [](double dx, double dy, double dz) {
+        return static_cast<float>(std::sqrt(dx * dx + dy * dy + dz * dz));
+    };
     const auto& pa = a.positions;
     const auto& pb = b.positions;
     for (std::size_t p = 0; p < pa.points.size(); ++p) {
@@ -43,19 +45,22 @@ void sample_pair(const frame_features& a, const frame_features& b, int i, int j,
         return static_cast<float>(2 * std::acos(std::min(1.0, std::abs(q.coeffs().dot(r.coeffs())))));
     };
     const auto quaternion = [](const track_matrix& m, Eigen::Index row, int frame) {
-        return Eigen::Quaterniond(m(row, frame), m(row + 1, frame), m(row + 2, frame), m(row + 3, frame)).normalized();
+        return Eigen::Quaterniond(m(row, frame), m(row + 1, frame), m(row + 2, frame), m(row + 3, frame))
+            .normalized();
     };
     if (a.pelvis_weight > 0) {
         const double theta = std::atan2(t.sin, t.cos);
         out.x[0].push_back(angle(quaternion(a.pelvis_rotation, 0, i),
-                                 Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY())) * quaternion(b.pelvis_rotation, 0, j)));
+                                 Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY())) *
+                                     quaternion(b.pelvis_rotation, 0, j)));
     }
     const auto& ra = a.local_rotations;
     const auto& rb = b.local_rotations;
     for (std::size_t p = 0; p < ra.joints.size(); ++p) {
         const auto k = static_cast<Eigen::Index>(p);
-        out.x[0].push_back(angle(Eigen::Quaterniond(ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i)).normalized(),
-                                 Eigen::Quaterniond(rb.w(k, j), rb.x(k, j), rb.y(k, j), rb.z(k, j)).normalized()));
+        out.x[0].push_back(
+            angle(Eigen::Quaterniond(ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i)).normalized(),
+                  Eigen::Quaterniond(rb.w(k, j), rb.x(k, j), rb.y(k, j), rb.z(k, j)).normalized()));
     }
 }
 
@@ -66,10 +71,15 @@ struct measured {
 
 /// Fills `m` (whose arrays are reused from call to call: they are large, and allocating them
 /// anew each time costs more in page faults than the arithmetic).
-void apply_measure(const Eigen::ArrayXf& x, measure_kind kind, double first, double second, bool derivatives, measured& m) {
+void apply_measure(const Eigen::ArrayXf& x, measure_kind kind, double first, double second, bool derivatives,
+                   measured& m) {
     switch (kind) {
-        case measure_kind::square: m.value = x.square(); break;
-        case measure_kind::abs: m.value = x; break;
+        case measure_kind::square:
+            m.value = x.square();
+            break;
+        case measure_kind::abs:
+            m.value = x;
+            break;
         case measure_kind::sigmoid: {
             const auto s = static_cast<float>(first), c = static_cast<float>(second);
             m.value = 1.0f / (1.0f + (-s * (x - c)).exp());
@@ -95,12 +105,13 @@ int measure_parameters(measure_kind kind) {
 
 /// The fit's model over a set of pairs: D = M(theta) w, and the loss after the best scale.
 class fit_model {
-public:
+  public:
     fit_model(const fit_samples& samples, const std::vector<int>& pairs, const fit_options& options)
         : samples_(samples), pairs_(pairs), kind_(options.kind) {
         for (int t = 0; t < 3; ++t)
             if (options.terms[t])
-                for (std::size_t p = 0; p < samples.points[t].size(); ++p) columns_.push_back({t, static_cast<int>(p)});
+                for (std::size_t p = 0; p < samples.points[t].size(); ++p)
+                    columns_.push_back({t, static_cast<int>(p)});
         // Every difference of every pair and column, contiguous per (pair, column).
         std::vector<float> all;
         for (const int pair : pairs_) {
@@ -113,7 +124,8 @@ public:
             target_.push_back(s.target);
         }
         x_ = Eigen::Map<const Eigen::ArrayXf>(all.data(), static_cast<Eigen::Index>(all.size()));
-        const double mean = std::accumulate(target_.begin(), target_.end(), 0.0) / static_cast<double>(target_.size());
+        const double mean =
+            std::accumulate(target_.begin(), target_.end(), 0.0) / static_cast<double>(target_.size());
         for (const double p : target_) spread_ += (p - mean) * (p - mean);
         if (measure_parameters(kind_) == 0) {
             measured f;
@@ -160,7 +172,7 @@ public:
         return -2 * s * (p - s * d) / std::max(spread_, 1e-300);
     }
 
-private:
+  private:
     /// Each pair's values are a steps x columns block, column-major: its column means are a row of
     /// the table.
     Eigen::MatrixXd means(const Eigen::ArrayXf& values) const {
@@ -199,8 +211,10 @@ void clamp_theta(measure_kind kind, std::array<double, 2>& theta) {
 /// Projected gradient descent on the weights for fixed tables m, with a backtracking step. D = m w
 /// is linear in the weights, so the loss after the best scale, (P.P - (q.w)^2 / w'Gw) / spread with
 /// q = m'P and G = m'm, needs only these small products per trial step. Returns the loss.
-double descend_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::VectorXd& weights, int iterations) {
-    const Eigen::Map<const Eigen::VectorXd> p(model.targets().data(), static_cast<Eigen::Index>(model.targets().size()));
+double descend_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::VectorXd& weights,
+                       int iterations) {
+    const Eigen::Map<const Eigen::VectorXd> p(model.targets().data(),
+                                              static_cast<Eigen::Index>(model.targets().size()));
     const Eigen::VectorXd q = m.transpose() * p;
     const Eigen::MatrixXd gram = m.transpose() * m;
     const double pp = p.squaredNorm(), spread = model.spread();
@@ -259,12 +273,14 @@ start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64&
         const double before = r.loss;
         const Eigen::VectorXd residual = model.loss_gradient(m * r.weights);
         // d loss / d log(first) = first * d loss / d first.
-        const std::array<double, 2> g{r.theta[0] * residual.dot(d1 * r.weights), parameters == 2 ? residual.dot(d2 * r.weights) : 0.0};
+        const std::array<double, 2> g{r.theta[0] * residual.dot(d1 * r.weights),
+                                      parameters == 2 ? residual.dot(d2 * r.weights) : 0.0};
         const double norm = std::hypot(g[0], g[1]);
         if (norm == 0) break;
         bool moved = false;
         for (int tries = 0; tries < 8; ++tries, step /= 2) {
-            std::array<double, 2> theta{r.theta[0] * std::exp(-step * g[0] / norm), r.theta[1] - step * g[1] / norm};
+            std::array<double, 2> theta{r.theta[0] * std::exp(-step * g[0] / norm),
+                                        r.theta[1] - step * g[1] / norm};
             clamp_theta(kind, theta);
             Eigen::MatrixXd tm, unused1, unused2;
             model.tables(theta, false, tm, unused1, unused2);
@@ -284,13 +300,15 @@ start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64&
 }
 
 /// The best of `starts` descents; start n draws from its own generator, so threads do not matter.
-start_result best_of_starts(const fit_model& model, const fit_options& options, int starts, std::uint64_t seed) {
+start_result best_of_starts(const fit_model& model, const fit_options& options, int starts,
+                            std::uint64_t seed) {
     std::vector<start_result> results(static_cast<std::size_t>(starts));
     parallel_for(results.size(), options.threads, [&](std::size_t n) {
         std::mt19937_64 random(seed * 0x9E3779B97F4A7C15ull + n);
         results[n] = descend(model, options.kind, random, options.iterations);
     });
-    return *std::min_element(results.begin(), results.end(), [](const auto& x, const auto& y) { return x.loss < y.loss; });
+    return *std::min_element(results.begin(), results.end(),
+                             [](const auto& x, const auto& y) { return x.loss < y.loss; });
 }
 
 Eigen::VectorXd predict(const fit_model& model, const start_result& r) {
@@ -307,7 +325,8 @@ std::vector<double> ranks(const std::vector<double>& x) {
     for (std::size_t n = 0; n < order.size();) {
         std::size_t end = n;
         while (end + 1 < order.size() && x[order[end + 1]] == x[order[n]]) ++end;
-        for (std::size_t k = n; k <= end; ++k) r[order[k]] = 0.5 * static_cast<double>(n + end);  // ties share their mean rank
+        for (std::size_t k = n; k <= end; ++k)
+            r[order[k]] = 0.5 * static_cast<double>(n + end);  // ties share their mean rank
         n = end + 1;
     }
     return r;
@@ -317,7 +336,8 @@ std::vector<double> ranks(const std::vector<double>& x) {
 
 double pearson_correlation(const std::vector<double>& x, const std::vector<double>& y) {
     const auto n = static_cast<double>(x.size());
-    const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n, my = std::accumulate(y.begin(), y.end(), 0.0) / n;
+    const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n,
+                 my = std::accumulate(y.begin(), y.end(), 0.0) / n;
     double sxy = 0, sxx = 0, syy = 0;
     for (std::size_t k = 0; k < x.size(); ++k) {
         sxy += (x[k] - mx) * (y[k] - my);
@@ -331,7 +351,8 @@ double spearman_correlation(const std::vector<double>& x, const std::vector<doub
     return pearson_correlation(ranks(x), ranks(y));
 }
 
-fit_samples sample_for_fit(const std::vector<frame_features>& clips, const distance_table& table, int threads) {
+fit_samples sample_for_fit(const std::vector<frame_features>& clips, const distance_table& table,
+                           int threads) {
     if (clips.size() != table.clips.size() || clips.empty())
         throw input_error("fit", "the table has " + std::to_string(table.clips.size()) + " clips but " +
                                      std::to_string(clips.size()) + " were given");
@@ -341,33 +362,40 @@ fit_samples sample_for_fit(const std::vector<frame_features>& clips, const dista
     samples.point_names = clips.front().point_names;
     const auto& f = clips.front();
     if (f.pelvis_weight > 0) samples.points[0].push_back(f.pelvis);
-    samples.points[0].insert(samples.points[0].end(), f.local_rotations.joints.begin(), f.local_rotations.joints.end());
+    samples.points[0].insert(samples.points[0].end(), f.local_rotations.joints.begin(),
+                             f.local_rotations.joints.end());
     samples.points[1] = f.positions.points;
     samples.points[2] = f.velocities.points;
     const auto n = static_cast<int>(clips.size());
     for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b)
-            if (std::isfinite(table.distance(a, b))) samples.pairs.push_back({a, b, table.distance(a, b), 0, {}});
-    if (samples.pairs.size() < 3) throw input_error("fit", "the table has fewer than 3 pairs with a distance");
+            if (std::isfinite(table.distance(a, b)))
+                samples.pairs.push_back({a, b, table.distance(a, b), 0, {}});
+    if (samples.pairs.size() < 3)
+        throw input_error("fit", "the table has fewer than 3 pairs with a distance");
 
     std::vector<gait_period> periods(n);
-    parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t k) { periods[k] = find_period(clips[k]); });
+    parallel_for(static_cast<std::size_t>(n), threads,
+                 [&](std::size_t k) { periods[k] = find_period(clips[k]); });
     parallel_for(samples.pairs.size(), threads, [&](std::size_t k) {
         auto& pair = samples.pairs[k];
-        const auto comparison = compare_periods(clips[pair.a], periods[pair.a], clips[pair.b], periods[pair.b]);
+        const auto comparison =
+            compare_periods(clips[pair.a], periods[pair.a], clips[pair.b], periods[pair.b]);
         pair.steps = static_cast<int>(comparison.curve.size());
         std::array<std::vector<float>, 3> step_major;
         for (const auto& [i, j] : comparison.curve) {
             fit_samples::pair one;
             sample_pair(clips[pair.a], clips[pair.b], i, j, one);
-            for (int t = 0; t < 3; ++t) step_major[t].insert(step_major[t].end(), one.x[t].begin(), one.x[t].end());
+            for (int t = 0; t < 3; ++t)
+                step_major[t].insert(step_major[t].end(), one.x[t].begin(), one.x[t].end());
         }
         // Point-major, so that each point's differences along the curve are contiguous.
         for (int t = 0; t < 3; ++t) {
             const auto points = samples.points[t].size();
             pair.x[t].resize(step_major[t].size());
             for (int s = 0; s < pair.steps; ++s)
-                for (std::size_t p = 0; p < points; ++p) pair.x[t][p * pair.steps + s] = step_major[t][s * points + p];
+                for (std::size_t p = 0; p < points; ++p)
+                    pair.x[t][p * pair.steps + s] = step_major[t][s * points + p];
         }
     });
     return samples;
@@ -377,7 +405,8 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
     std::vector<int> all(samples.pairs.size());
     std::iota(all.begin(), all.end(), 0);
     const fit_model model(samples, all, options);
-    if (model.columns() == 0) throw input_error("fit", "no term to fit: every chosen term has no scored point");
+    if (model.columns() == 0)
+        throw input_error("fit", "no term to fit: every chosen term has no scored point");
     const start_result best = best_of_starts(model, options, options.starts, options.seed);
 
     fit_result result;
@@ -402,7 +431,8 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
     if (options.kind == measure_kind::power) m.measure.n = best.theta[0];
     std::array<double, 3> largest{0, 0, 0};
     for (int c = 0; c < model.columns(); ++c)
-        largest[model.column_terms()[c].first] = std::max(largest[model.column_terms()[c].first], best.weights[c]);
+        largest[model.column_terms()[c].first] =
+            std::max(largest[model.column_terms()[c].first], best.weights[c]);
     for (const term_kind kind : all_terms) {
         metric_term& term = m.term(kind);
         term = metric_term::with_coefficient(options.terms[static_cast<int>(kind)] ? 1.0 : 0.0);
@@ -413,7 +443,8 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
         const std::string& name = samples.point_names[samples.points[t][p]];
         m.term(all_terms[t]).weights[name] = best.weights[c];
         result.weights[t].emplace_back(name, best.weights[c]);
-        if (best.weights[c] < 0.01 * largest[t]) result.near_zero.push_back(std::string(term_name(all_terms[t])) + ":" + name);
+        if (best.weights[c] < 0.01 * largest[t])
+            result.near_zero.push_back(std::string(term_name(all_terms[t])) + ":" + name);
     }
 
     // k-fold cross-validation on held-out pairs, with a twentieth of the starts per fold.
@@ -426,17 +457,21 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
         std::vector<double> held_predicted, held_target;
         for (int fold = 0; fold < folds; ++fold) {
             std::vector<int> train, test;
-            for (std::size_t k = 0; k < order.size(); ++k) (static_cast<int>(k % folds) == fold ? test : train).push_back(order[k]);
+            for (std::size_t k = 0; k < order.size(); ++k)
+                (static_cast<int>(k % folds) == fold ? test : train).push_back(order[k]);
             const fit_model train_model(samples, train, options);
-            const start_result r = best_of_starts(train_model, options, std::max(10, options.starts / 20), options.seed + fold + 1);
+            const start_result r = best_of_starts(train_model, options, std::max(10, options.starts / 20),
+                                                  options.seed + fold + 1);
             double scale = 0;
             train_model.loss(predict(train_model, r), &scale);
             const fit_model test_model(samples, test, options);
             const Eigen::VectorXd prediction = scale * predict(test_model, r);
-            held_predicted.insert(held_predicted.end(), prediction.data(), prediction.data() + prediction.size());
+            held_predicted.insert(held_predicted.end(), prediction.data(),
+                                  prediction.data() + prediction.size());
             held_target.insert(held_target.end(), test_model.targets().begin(), test_model.targets().end());
         }
-        const double mean = std::accumulate(held_target.begin(), held_target.end(), 0.0) / static_cast<double>(held_target.size());
+        const double mean = std::accumulate(held_target.begin(), held_target.end(), 0.0) /
+                            static_cast<double>(held_target.size());
         double error = 0, spread = 0;
         for (std::size_t k = 0; k < held_target.size(); ++k) {
             error += std::pow(held_target[k] - held_predicted[k], 2);

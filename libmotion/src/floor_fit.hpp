@@ -19,11 +19,11 @@ inline window_range window_around(int i, int j, int h, int na, int nb) {
 
 /// Weighted sums over the window's point cloud; unprimed for A, b for B.
 struct floor_sums {
-    double w = 0;          ///< sum of weights
-    double x = 0, z = 0;   ///< sum w x, sum w z over A's points
-    double xb = 0, zb = 0; ///< the same over B's points
-    double dot = 0;        ///< sum w (x xb + z zb)
-    double cross = 0;      ///< sum w (x zb - xb z)
+    double w = 0;           ///< sum of weights
+    double x = 0, z = 0;    ///< sum w x, sum w z over A's points
+    double xb = 0, zb = 0;  ///< the same over B's points
+    double dot = 0;         ///< sum w (x xb + z zb)
+    double cross = 0;       ///< sum w (x zb - xb z)
 };
 
 /// The rotation (as cos, sin) and translation that take B's cloud onto A's in least squares.

@@ -19,6 +19,7 @@ input_error::input_error(std::string file, int line, int column, std::string mes
       column_(column),
       message_(std::move(message)) {}
 
-input_error::input_error(std::string file, std::string message) : input_error(std::move(file), 0, 0, std::move(message)) {}
+input_error::input_error(std::string file, std::string message)
+    : input_error(std::move(file), 0, 0, std::move(message)) {}
 
 }  // namespace motion

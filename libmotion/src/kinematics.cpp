@@ -28,7 +28,8 @@ world_motion forward_kinematics(const clip& c) {
     m.rotations.resize(static_cast<std::size_t>(m.frames) * m.points);
     for (int f = 0; f < c.frames; ++f) {
         const std::size_t at = static_cast<std::size_t>(f) * m.points;
-        forward_kinematics(c, f, std::span(m.positions).subspan(at, m.points), std::span(m.rotations).subspan(at, m.points));
+        forward_kinematics(c, f, std::span(m.positions).subspan(at, m.points),
+                           std::span(m.rotations).subspan(at, m.points));
     }
     return m;
 }
@@ -41,7 +42,8 @@ std::vector<Eigen::Vector3d> velocities(const world_motion& m) {
         const int before = std::max(f - 1, 0);
         const int after = std::min(f + 1, m.frames - 1);
         const double dt = (after - before) * m.frame_time;
-        for (int k = 0; k < m.points; ++k) v[static_cast<std::size_t>(f) * m.points + k] = (at(after, k) - at(before, k)) / dt;
+        for (int k = 0; k < m.points; ++k)
+            v[static_cast<std::size_t>(f) * m.points + k] = (at(after, k) - at(before, k)) / dt;
     }
     return v;
 }

@@ -1,10 +1,10 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <motion/input_error.hpp>
 #include <motion/metric.hpp>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 namespace motion {
@@ -16,8 +16,9 @@ constexpr std::array<term_kind, 3> all_terms{term_kind::angles, term_kind::posit
 
 /// Reads one JSON object with a fixed set of fields, naming the field in every error.
 class field_reader {
-public:
-    field_reader(const json& object, std::string path, const std::string& source) : object_(object), path_(std::move(path)), source_(source) {
+  public:
+    field_reader(const json& object, std::string path, const std::string& source)
+        : object_(object), path_(std::move(path)), source_(source) {
         if (!object_.is_object()) fail(path_, "expected an object, found " + type_of(object_));
     }
 
@@ -45,7 +46,8 @@ public:
         if (!value.is_number()) fail(where, "expected a number, found " + type_of(value));
         const double x = value.get<double>();
         if (!std::isfinite(x) || x < low || (!low_inclusive && x == low))
-            fail(where, std::string("expected a number ") + (low_inclusive ? ">= " : "> ") + format(low) + ", found " + value.dump());
+            fail(where, std::string("expected a number ") + (low_inclusive ? ">= " : "> ") + format(low) +
+                            ", found " + value.dump());
         return x;
     }
 
@@ -53,7 +55,7 @@ public:
         throw input_error(source_, where.empty() ? message : where + ": " + message);
     }
 
-private:
+  private:
     static std::string type_of(const json& value) {
         return value.is_null() ? "null" : std::string(value.type_name()) + " " + value.dump();
     }
@@ -70,7 +72,8 @@ private:
 
 measure parse_measure(const json& value, const std::string& path, const std::string& source) {
     const field_reader r(value, path, source);
-    if (!r.has("kind")) r.fail(r.field("kind"), "missing; expected \"square\", \"abs\", \"sigmoid\" or \"power\"");
+    if (!r.has("kind"))
+        r.fail(r.field("kind"), "missing; expected \"square\", \"abs\", \"sigmoid\" or \"power\"");
     const json& kind = r.at("kind");
     const std::string name = kind.is_string() ? kind.get<std::string>() : kind.dump();
     measure m;
@@ -87,7 +90,8 @@ measure parse_measure(const json& value, const std::string& path, const std::str
         m.kind = measure_kind::power;
         m.n = r.number("n", 0, false);
     } else {
-        r.fail(r.field("kind"), "expected \"square\", \"abs\", \"sigmoid\" or \"power\", found " + kind.dump());
+        r.fail(r.field("kind"),
+               "expected \"square\", \"abs\", \"sigmoid\" or \"power\", found " + kind.dump());
     }
     return m;
 }
@@ -113,10 +117,14 @@ metric_term parse_term(const json& value, const std::string& path, const std::st
 
 json measure_to_json(const measure& m) {
     switch (m.kind) {
-        case measure_kind::square: return {{"kind", "square"}};
-        case measure_kind::abs: return {{"kind", "abs"}};
-        case measure_kind::sigmoid: return {{"kind", "sigmoid"}, {"s", m.s}, {"c", m.c}};
-        case measure_kind::power: return {{"kind", "power"}, {"n", m.n}};
+        case measure_kind::square:
+            return {{"kind", "square"}};
+        case measure_kind::abs:
+            return {{"kind", "abs"}};
+        case measure_kind::sigmoid:
+            return {{"kind", "sigmoid"}, {"s", m.s}, {"c", m.c}};
+        case measure_kind::power:
+            return {{"kind", "power"}, {"n", m.n}};
     }
     return {};
 }
@@ -125,19 +133,26 @@ json measure_to_json(const measure& m) {
 
 double measure::operator()(double x) const {
     switch (kind) {
-        case measure_kind::square: return x * x;
-        case measure_kind::abs: return std::abs(x);
-        case measure_kind::sigmoid: return 1.0 / (1.0 + std::exp(-s * (x - c)));
-        case measure_kind::power: return std::pow(std::abs(x), n);
+        case measure_kind::square:
+            return x * x;
+        case measure_kind::abs:
+            return std::abs(x);
+        case measure_kind::sigmoid:
+            return 1.0 / (1.0 + std::exp(-s * (x - c)));
+        case measure_kind::power:
+            return std::pow(std::abs(x), n);
     }
     return 0;
 }
 
 std::string_view term_name(term_kind kind) {
     switch (kind) {
-        case term_kind::angles: return "angles";
-        case term_kind::positions: return "positions";
-        case term_kind::velocities: return "velocities";
+        case term_kind::angles:
+            return "angles";
+        case term_kind::positions:
+            return "positions";
+        case term_kind::velocities:
+            return "velocities";
     }
     return "";
 }
@@ -145,16 +160,22 @@ std::string_view term_name(term_kind kind) {
 const metric_term& metric::term(term_kind kind) const {
     return kind == term_kind::angles ? angles : kind == term_kind::positions ? positions : velocities;
 }
-metric_term& metric::term(term_kind kind) { return const_cast<metric_term&>(std::as_const(*this).term(kind)); }
+metric_term& metric::term(term_kind kind) {
+    return const_cast<metric_term&>(std::as_const(*this).term(kind));
+}
 
 const measure& metric::measure_of(term_kind kind) const {
     const auto& own = term(kind).measure;
     return own ? *own : measure;
 }
 
-int metric::window_half(double rate) const { return static_cast<int>(std::floor(window_seconds * rate / 2 + 1e-9)); }
+int metric::window_half(double rate) const {
+    return static_cast<int>(std::floor(window_seconds * rate / 2 + 1e-9));
+}
 
-metric default_metric() { return metric{}; }
+metric default_metric() {
+    return metric{};
+}
 
 metric parse_metric(std::string_view json_text, std::string source) {
     json root;
@@ -165,7 +186,8 @@ metric parse_metric(std::string_view json_text, std::string source) {
         static const std::regex located(R"(at line (\d+), column (\d+): (.*))");
         std::cmatch match;
         if (std::regex_search(e.what(), match, located))
-            throw input_error(source, std::stoi(match[1]), std::stoi(match[2]), "not valid JSON: " + match[3].str());
+            throw input_error(source, std::stoi(match[1]), std::stoi(match[2]),
+                              "not valid JSON: " + match[3].str());
         throw input_error(source, std::string("not valid JSON: ") + e.what());
     }
     metric m;
@@ -190,7 +212,8 @@ metric parse_metric(std::string_view json_text, std::string source) {
         for (const term_kind kind : all_terms) {
             const std::string name(term_name(kind));
             // A term left out has coefficient 0.
-            m.term(kind) = terms.has(name) ? parse_term(terms.at(name), terms.field(name), source) : metric_term::with_coefficient(0.0);
+            m.term(kind) = terms.has(name) ? parse_term(terms.at(name), terms.field(name), source)
+                                           : metric_term::with_coefficient(0.0);
         }
     }
     return m;
@@ -228,7 +251,8 @@ std::vector<double> point_weights(const metric& m, term_kind kind, const skeleto
         const auto point = s.find(name);
         if (!point) throw input_error(m.source, field + ": unknown joint '" + name + "' in this skeleton");
         if (kind == term_kind::angles && s.points[*point].end_site)
-            throw input_error(m.source, field + ": '" + name + "' is an end site, which has no rotation to compare");
+            throw input_error(m.source,
+                              field + ": '" + name + "' is an end site, which has no rotation to compare");
     }
     std::vector<double> weights(s.size(), 0.0);
     for (int k = 0; k < s.size(); ++k) {

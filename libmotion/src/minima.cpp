@@ -8,8 +8,10 @@ std::vector<grid_minimum> local_minima(const score_tile& tile, int radius) {
         for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) {
             const float value = tile.at(i, j);
             bool minimum = true;
-            for (int r = std::max(tile.row_begin, i - radius); minimum && r <= std::min(tile.row_end - 1, i + radius); ++r)
-                for (int c = std::max(tile.col_begin, j - radius); c <= std::min(tile.col_end - 1, j + radius); ++c) {
+            for (int r = std::max(tile.row_begin, i - radius);
+                 minimum && r <= std::min(tile.row_end - 1, i + radius); ++r)
+                for (int c = std::max(tile.col_begin, j - radius);
+                     c <= std::min(tile.col_end - 1, j + radius); ++c) {
                     if (tile.at(r, c) < value) {
                         minimum = false;
                         break;

@@ -13,7 +13,8 @@ int thread_count(int threads) {
 }
 
 void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
-    const auto pool_size = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(thread_count(threads)), std::max<std::size_t>(count, 1)));
+    const auto pool_size = static_cast<int>(std::min<std::size_t>(
+        static_cast<std::size_t>(thread_count(threads)), std::max<std::size_t>(count, 1)));
     std::atomic<std::size_t> next{0};
     std::exception_ptr failure;
     std::mutex failing;

@@ -19,7 +19,9 @@ using json = nlohmann::ordered_json;
 constexpr std::array<std::pair<int, int>, 6> pairs_of_four{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
 
 /// A uniform double in [0, 1) from the generator's bits: the same on every platform.
-double uniform(std::mt19937_64& random) { return static_cast<double>(random() >> 11) * 0x1.0p-53; }
+double uniform(std::mt19937_64& random) {
+    return static_cast<double>(random() >> 11) * 0x1.0p-53;
+}
 
 /// A standard normal sample (Box-Muller), for the same reason.
 double gaussian(std::mt19937_64& random) {
@@ -37,16 +39,21 @@ experiment parse_experiment(std::string_view json_text, std::string source, bool
     } catch (const json::parse_error& error) {
         throw input_error(source, std::string("not valid JSON: ") + error.what());
     }
-    const auto fail = [&](const std::string& where, const std::string& message) { throw input_error(source, where + ": " + message); };
+    const auto fail = [&](const std::string& where, const std::string& message) {
+        throw input_error(source, where + ": " + message);
+    };
     if (!root.is_object()) fail("(top)", "expected an object with \"clips\" and \"trials\"");
     for (const auto& [key, value] : root.items())
         if (key != "clips" && key != "trials") fail(key, "unknown field; expected clips or trials");
-    if (!root.contains("clips") || !root["clips"].is_array()) fail("clips", "missing; expected an array of clip names");
-    if (!root.contains("trials") || !root["trials"].is_array()) fail("trials", "missing; expected an array of trials");
+    if (!root.contains("clips") || !root["clips"].is_array())
+        fail("clips", "missing; expected an array of clip names");
+    if (!root.contains("trials") || !root["trials"].is_array())
+        fail("trials", "missing; expected an array of trials");
     std::set<std::string> names;
     for (const auto& name : root["clips"]) {
         if (!name.is_string()) fail("clips", "expected clip names (strings), found " + name.dump());
-        if (!names.insert(name.get<std::string>()).second) fail("clips", "'" + name.get<std::string>() + "' is listed twice");
+        if (!names.insert(name.get<std::string>()).second)
+            fail("clips", "'" + name.get<std::string>() + "' is listed twice");
         e.clips.push_back(name);
     }
     int index = 0;
@@ -67,7 +74,8 @@ experiment parse_experiment(std::string_view json_text, std::string source, bool
             }
         };
         read_names("shown", 4, out.shown);
-        if (std::set<std::string>(out.shown.begin(), out.shown.end()).size() != 4) fail(where + ".shown", "expected four different clips");
+        if (std::set<std::string>(out.shown.begin(), out.shown.end()).size() != 4)
+            fail(where + ".shown", "expected four different clips");
         if (!plan || t.contains("chosen")) {
             read_names("chosen", 2, out.chosen);
             for (const auto& c : out.chosen)
@@ -126,14 +134,16 @@ distance_table make_distance_table(const experiment& votes) {
     for (int a = 0; a < n; ++a) {
         table.distance(a, a) = 0;
         for (int b = 0; b < n; ++b)
-            if (a != b && table.shown(a, b) > 0) table.distance(a, b) = 1.0 - static_cast<double>(table.chosen(a, b)) / table.shown(a, b);
+            if (a != b && table.shown(a, b) > 0)
+                table.distance(a, b) = 1.0 - static_cast<double>(table.chosen(a, b)) / table.shown(a, b);
     }
     return table;
 }
 
 experiment design_trials(const std::vector<std::string>& clips, int trials, std::uint64_t seed) {
     const auto n = static_cast<int>(clips.size());
-    if (n < 4) throw input_error("design", "a trial shows four clips: give at least four, not " + std::to_string(n));
+    if (n < 4)
+        throw input_error("design", "a trial shows four clips: give at least four, not " + std::to_string(n));
     experiment plan;
     plan.clips = clips;
     Eigen::MatrixXi shown = Eigen::MatrixXi::Zero(n, n);
@@ -175,7 +185,8 @@ experiment design_trials(const std::vector<std::string>& clips, int trials, std:
     return plan;
 }
 
-experiment simulate_votes(const experiment& plan, const Eigen::MatrixXd& clip_distances, double noise, std::uint64_t seed) {
+experiment simulate_votes(const experiment& plan, const Eigen::MatrixXd& clip_distances, double noise,
+                          std::uint64_t seed) {
     std::map<std::string, int> index;
     for (int k = 0; k < static_cast<int>(plan.clips.size()); ++k) index[plan.clips[k]] = k;
     experiment votes = plan;
@@ -183,7 +194,8 @@ experiment simulate_votes(const experiment& plan, const Eigen::MatrixXd& clip_di
     for (auto& t : votes.trials) {
         double best = std::numeric_limits<double>::infinity();
         for (const auto& [x, y] : pairs_of_four) {
-            const double seen = clip_distances(index.at(t.shown[x]), index.at(t.shown[y])) + noise * gaussian(random);
+            const double seen =
+                clip_distances(index.at(t.shown[x]), index.at(t.shown[y])) + noise * gaussian(random);
             if (seen < best) {
                 best = seen;
                 t.chosen = {t.shown[x], t.shown[y]};

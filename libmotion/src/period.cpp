@@ -14,11 +14,12 @@ gait_period find_period(const frame_features& f, const period_options& options) 
     const double rate = 1.0 / f.frame_time;
     const int shortest = std::max(2, static_cast<int>(std::ceil(options.min_seconds * rate)));
     // Every shift needs a quarter of the clip's frames as samples.
-    const int longest = std::min(static_cast<int>(std::floor(options.max_seconds * rate)), f.frames - f.frames / 4);
+    const int longest =
+        std::min(static_cast<int>(std::floor(options.max_seconds * rate)), f.frames - f.frames / 4);
     if (longest < shortest + 2)
-        throw input_error(f.name, "too short to find a period: " + std::to_string(f.frames) + " frames, and a period of " +
-                                      std::to_string(options.min_seconds) + " s needs at least " +
-                                      std::to_string((shortest + 2) * 4 / 3 + 1));
+        throw input_error(f.name, "too short to find a period: " + std::to_string(f.frames) +
+                                      " frames, and a period of " + std::to_string(options.min_seconds) +
+                                      " s needs at least " + std::to_string((shortest + 2) * 4 / 3 + 1));
     const Eigen::MatrixXf scores = score_matrix(f, f);
     gait_period period;
     period.shift_scores.assign(longest + 2, 0.0);
@@ -31,9 +32,13 @@ gait_period find_period(const frame_features& f, const period_options& options) 
     std::vector<int> minima;
     for (int s = shortest; s <= longest; ++s)
         if (a[s] <= a[s - 1] && a[s] <= a[s + 1]) minima.push_back(s);
-    if (minima.empty()) throw input_error(f.name, "no period: the self-comparison has no minimum between the shifts looked for");
-    const double mean = std::accumulate(a.begin() + shortest, a.begin() + longest + 1, 0.0) / (longest - shortest + 1);
-    const int deepest = *std::min_element(minima.begin(), minima.end(), [&](int x, int y) { return a[x] < a[y]; });
+    if (minima.empty())
+        throw input_error(f.name,
+                          "no period: the self-comparison has no minimum between the shifts looked for");
+    const double mean =
+        std::accumulate(a.begin() + shortest, a.begin() + longest + 1, 0.0) / (longest - shortest + 1);
+    const int deepest =
+        *std::min_element(minima.begin(), minima.end(), [&](int x, int y) { return a[x] < a[y]; });
     int chosen = deepest;
     for (const int s : minima)
         if (a[s] - a[deepest] <= options.tolerance * (mean - a[deepest])) {
@@ -70,7 +75,8 @@ clip loop_period(const clip& original, const frame_features& f, const gait_perio
         pose frame = placed_pose(c, start + p, {}, pelvis);
         const int into_seam = p - (length - seam);
         if (into_seam >= 0)
-            frame = blend_poses(frame, placed_pose(c, start - seam + into_seam, onto_end, pelvis), blend_weight(into_seam, seam));
+            frame = blend_poses(frame, placed_pose(c, start - seam + into_seam, onto_end, pelvis),
+                                blend_weight(into_seam, seam));
         out.rotations.insert(out.rotations.end(), frame.rotations.begin(), frame.rotations.end());
         out.translations.insert(out.translations.end(), frame.translations.begin(), frame.translations.end());
     }

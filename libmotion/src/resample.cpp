@@ -17,13 +17,15 @@ clip resample(const clip& c, double fps) {
     out.rotations.resize(static_cast<std::size_t>(out.frames) * points);
     out.translations.resize(static_cast<std::size_t>(out.frames) * points);
     for (int f = 0; f < out.frames; ++f) {
-        const double source_frame = std::min(f * out.frame_time / c.frame_time, static_cast<double>(c.frames - 1));
+        const double source_frame =
+            std::min(f * out.frame_time / c.frame_time, static_cast<double>(c.frames - 1));
         const int before = static_cast<int>(std::floor(source_frame));
         const int after = std::min(before + 1, c.frames - 1);
         const double t = source_frame - before;
         for (int k = 0; k < points; ++k) {
             out.rotations_at(f)[k] = c.rotations_at(before)[k].slerp(t, c.rotations_at(after)[k]);
-            out.translations_at(f)[k] = (1 - t) * c.translations_at(before)[k] + t * c.translations_at(after)[k];
+            out.translations_at(f)[k] =
+                (1 - t) * c.translations_at(before)[k] + t * c.translations_at(after)[k];
         }
     }
     return out;

@@ -123,8 +123,10 @@ class tile_kernel {
                 const int b1 = std::min(j1, b0 + block_columns);
                 align_row(i, b0, b1);
                 array acc = array::Zero();
-                add_positions(acc, i, b0);
-                add_velocities(acc, i, b0);
+                add_point_distances<true>(acc, i, b0, a_.positions, b_.positions,
+                                          a_.scoring_metric.measure_of(term_kind::positions));
+                add_point_distances<false>(acc, i, b0, a_.velocities, b_.velocities,
+                                           a_.scoring_metric.measure_of(term_kind::velocities));
                 add_rotations(acc, i, b0);
                 std::copy(acc.data(), acc.data() + (b1 - b0),
                           out.begin() + static_cast<std::ptrdiff_t>(i - i0) * cols + (b0 - j0));
@@ -231,33 +233,27 @@ class tile_kernel {
         align_.half_sin = (half_cos > 1e-6).select(sin / (2 * half_cos), 1.0).template cast<float>();
     }
 
-    void add_positions(array& acc, int i, int j0) {
-        const weighted_points& pa = a_.positions;
-        const weighted_points& pb = b_.positions;
-        const measure& f = a_.scoring_metric.measure_of(term_kind::positions);
+    /// Positions (moved by the whole alignment) or velocities (turned only) of A's frame i
+    /// against the block of B's frames from j0: acc += w F(|p_A - T p_B|) per point.
+    template <bool moved>
+    void add_point_distances(array& acc, int i, int j0, const weighted_points& pa, const weighted_points& pb,
+                             const measure& f) {
         for (std::size_t p = 0; p < pa.points.size(); ++p) {
             const int k = static_cast<int>(p);
             const auto bx = segment<block_columns>(pb.x, k, j0), by = segment<block_columns>(pb.y, k, j0),
                        bz = segment<block_columns>(pb.z, k, j0);
-            const auto dx = pa.x(k, i) - (align_.cos * bx + align_.sin * bz + align_.x0);
-            const auto dz = pa.z(k, i) - (align_.cos * bz - align_.sin * bx + align_.z0);
-            add_measured_squared(acc, pa.weights[p], dx.square() + (pa.y(k, i) - by).square() + dz.square(),
-                                 f);
-        }
-    }
-
-    void add_velocities(array& acc, int i, int j0) {
-        const weighted_points& va = a_.velocities;
-        const weighted_points& vb = b_.velocities;
-        const measure& f = a_.scoring_metric.measure_of(term_kind::velocities);
-        for (std::size_t p = 0; p < va.points.size(); ++p) {
-            const int k = static_cast<int>(p);
-            const auto bx = segment<block_columns>(vb.x, k, j0), by = segment<block_columns>(vb.y, k, j0),
-                       bz = segment<block_columns>(vb.z, k, j0);
-            const auto dx = va.x(k, i) - (align_.cos * bx + align_.sin * bz);
-            const auto dz = va.z(k, i) - (align_.cos * bz - align_.sin * bx);
-            add_measured_squared(acc, va.weights[p], dx.square() + (va.y(k, i) - by).square() + dz.square(),
-                                 f);
+            const auto turned_x = align_.cos * bx + align_.sin * bz;
+            const auto turned_z = align_.cos * bz - align_.sin * bx;
+            const auto squared = [&](const auto& dx, const auto& dz) {
+                return dx.square() + (pa.y(k, i) - by).square() + dz.square();
+            };
+            if constexpr (moved)
+                add_measured_squared(
+                    acc, pa.weights[p],
+                    squared(pa.x(k, i) - (turned_x + align_.x0), pa.z(k, i) - (turned_z + align_.z0)), f);
+            else
+                add_measured_squared(acc, pa.weights[p],
+                                     squared(pa.x(k, i) - turned_x, pa.z(k, i) - turned_z), f);
         }
     }
 

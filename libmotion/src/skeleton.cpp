@@ -4,7 +4,8 @@
 namespace motion {
 
 int skeleton::joint_count() const {
-    return static_cast<int>(std::count_if(points.begin(), points.end(), [](const auto& p) { return !p.end_site; }));
+    return static_cast<int>(
+        std::count_if(points.begin(), points.end(), [](const auto& p) { return !p.end_site; }));
 }
 
 int skeleton::channel_count() const {
@@ -30,8 +31,8 @@ bool skeleton::same_structure(const skeleton& other, double offset_tolerance) co
     for (int i = 0; i < size(); ++i) {
         const auto& a = points[i];
         const auto& b = other.points[i];
-        if (a.name != b.name || a.parent != b.parent || a.end_site != b.end_site || a.channels != b.channels ||
-            (a.offset - b.offset).cwiseAbs().maxCoeff() > offset_tolerance)
+        if (a.name != b.name || a.parent != b.parent || a.end_site != b.end_site ||
+            a.channels != b.channels || (a.offset - b.offset).cwiseAbs().maxCoeff() > offset_tolerance)
             return false;
     }
     return true;

@@ -13,7 +13,9 @@ blending_curve best_blending_curve(const Eigen::MatrixXf& grid, int slope_limit)
     // State s of a cell: 0 arrived diagonally (or the start); 1..L after that many column steps in
     // a row; L+1..2L after s - L row steps in a row.
     const int states = 2 * slope_limit + 1;
-    const auto index = [&](int r, int c, int s) { return (static_cast<std::size_t>(r) * cols + c) * states + s; };
+    const auto index = [&](int r, int c, int s) {
+        return (static_cast<std::size_t>(r) * cols + c) * states + s;
+    };
     constexpr double unreached = std::numeric_limits<double>::infinity();
     std::vector<double> cost(static_cast<std::size_t>(rows) * cols * states, unreached);
     std::vector<int> from(cost.size(), -1);

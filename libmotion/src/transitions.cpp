@@ -12,7 +12,7 @@ namespace {
 /// Counts of scores in bins of 1/64 of a factor of two, from 2^-40 to 2^40 (and one for 0 and
 /// below): a bounded, order-free summary from which percentiles can be read.
 class score_histogram {
-public:
+  public:
     static constexpr int bins_per_octave = 64;
     static constexpr int lowest_octave = -40, octaves = 80;
     static constexpr int bins = 1 + octaves * bins_per_octave;
@@ -34,7 +34,7 @@ public:
         return upper_edge(bins - 1);
     }
 
-private:
+  private:
     static int bin(float score) {
         if (!(score > 0)) return 0;
         const double position = (std::log2(static_cast<double>(score)) - lowest_octave) * bins_per_octave;
@@ -73,7 +73,8 @@ transition_search_result find_transition_candidates(const std::vector<frame_feat
             const frame_features& a = clips[ca];
             const frame_features& b = clips[cb];
             std::vector<transition_candidate> pair_minima;
-            scoring_options scoring{.threads = options.threads, .halo = options.radius, .concurrent_visits = true};
+            scoring_options scoring{
+                .threads = options.threads, .halo = options.radius, .concurrent_visits = true};
             score_tiles(a, b, scoring, [&](const score_tile& tile) {
                 std::vector<transition_candidate> found;
                 for (const auto& m : local_minima(tile, options.radius))
@@ -83,7 +84,8 @@ transition_search_result find_transition_candidates(const std::vector<frame_feat
                 score_histogram local;
                 if (!absolute)
                     for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
-                        for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) local.add(tile.at(i, j));
+                        for (int j = tile.core_col_begin; j < tile.core_col_end; ++j)
+                            local.add(tile.at(i, j));
                 const std::lock_guard lock(merging);
                 pair_minima.insert(pair_minima.end(), found.begin(), found.end());
                 if (!absolute) histogram.merge(local);
@@ -111,7 +113,8 @@ transition_search_result find_transition_candidates(const std::vector<frame_feat
         for (auto m = pair_begin; m != pair_end; ++m)
             if (m->score < result.threshold) kept.push_back(*m);
         if (options.cap_per_pair && static_cast<int>(kept.size()) > *options.cap_per_pair) {
-            std::stable_sort(kept.begin(), kept.end(), [](const auto& x, const auto& y) { return x.score < y.score; });
+            std::stable_sort(kept.begin(), kept.end(),
+                             [](const auto& x, const auto& y) { return x.score < y.score; });
             kept.resize(*options.cap_per_pair);
             std::sort(kept.begin(), kept.end(), [](const auto& x, const auto& y) {
                 return std::tie(x.from_frame, x.to_frame) < std::tie(y.from_frame, y.to_frame);

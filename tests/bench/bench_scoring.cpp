@@ -29,7 +29,8 @@ double peak_rss_mib() {
 }
 
 /// Pairs per second of the tiled path, streaming tiles to a visitor that keeps only a checksum.
-double fast_rate(const motion::frame_features& a, const motion::frame_features& b, int threads, double& checksum) {
+double fast_rate(const motion::frame_features& a, const motion::frame_features& b, int threads,
+                 double& checksum) {
     double best = 0;
     for (int repeat = 0; repeat < 5; ++repeat) {
         checksum = 0;
@@ -44,12 +45,14 @@ double fast_rate(const motion::frame_features& a, const motion::frame_features& 
 
 /// Pairs per second of the reference over an evenly spread sample of pairs, best of three runs
 /// (as for the fast path: the fastest run is the one least disturbed by the machine's other load).
-double reference_rate(const reference::prepared_clip& a, const reference::prepared_clip& b, const motion::metric& m) {
+double reference_rate(const reference::prepared_clip& a, const reference::prepared_clip& b,
+                      const motion::metric& m) {
     constexpr int sample = 4000;
     double best = 0, sink = 0;
     for (int repeat = 0; repeat < 3; ++repeat) {
         const auto start = std::chrono::steady_clock::now();
-        for (int n = 0; n < sample; ++n) sink += reference::score(a, b, m, (n * 7) % a.clip.frames, (n * 13) % b.clip.frames);
+        for (int n = 0; n < sample; ++n)
+            sink += reference::score(a, b, m, (n * 7) % a.clip.frames, (n * 13) % b.clip.frames);
         best = std::max(best, sample / seconds_since(start));
     }
     if (sink < 0) std::puts("");  // keeps the loop from being optimized away
@@ -73,9 +76,10 @@ int main(int argc, char** argv) {
     const auto a = motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_normal_001.bvh");
     const auto b = motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_active_001.bvh");
     const int cores = static_cast<int>(std::thread::hardware_concurrency());
-    std::printf("all three terms on all points; %d cores; A = %s, B = %s\n", cores, a.name.c_str(), b.name.c_str());
-    std::printf("%-8s %-7s %7s %9s %12s %12s %12s %8s %8s\n", "measure", "pair", "frames", "pairs", "1 thread/s",
-                "all cores/s", "reference/s", "x ref 1", "x ref all");
+    std::printf("all three terms on all points; %d cores; A = %s, B = %s\n", cores, a.name.c_str(),
+                b.name.c_str());
+    std::printf("%-8s %-7s %7s %9s %12s %12s %12s %8s %8s\n", "measure", "pair", "frames", "pairs",
+                "1 thread/s", "all cores/s", "reference/s", "x ref 1", "x ref all");
     const std::vector<std::pair<const char*, motion::measure>> measures{
         {"square", {motion::measure_kind::square}},
         {"abs", {motion::measure_kind::abs}},
@@ -97,14 +101,16 @@ int main(int argc, char** argv) {
             const double one = fast_rate(fa, fb, 1, checksum);
             const double all = fast_rate(fa, fb, cores, checksum);
             const double ref = reference_rate(ra, rb, m);
-            std::printf("%-8s %-7s %3dx%-3d %9lld %12.3g %12.3g %12.3g %8.1f %8.1f\n", name, which, fa.frames, fb.frames,
-                        static_cast<long long>(fa.frames) * fb.frames, one, all, ref, one / ref, all / ref);
+            std::printf("%-8s %-7s %3dx%-3d %9lld %12.3g %12.3g %12.3g %8.1f %8.1f\n", name, which, fa.frames,
+                        fb.frames, static_cast<long long>(fa.frames) * fb.frames, one, all, ref, one / ref,
+                        all / ref);
         }
     }
 
     // Peak memory with streamed tiles must not grow with the clips' length: each length is run in
     // a fresh child process (load, features, scoring), so its high-water mark is its own.
-    std::printf("\npeak memory of a whole run (load, features, streamed scoring, no matrix), A x A repeated:\n");
+    std::printf(
+        "\npeak memory of a whole run (load, features, streamed scoring, no matrix), A x A repeated:\n");
     double first_peak = 0;
     for (const int times : {1, 4, 16}) {
         int channel[2];
@@ -112,13 +118,17 @@ int main(int argc, char** argv) {
         const pid_t child = fork();
         if (child == 0) {
             const motion::metric m = motion::default_metric();
-            const auto f = motion::make_features(repeated(motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_normal_001.bvh"), times), m);
+            const auto f = motion::make_features(
+                repeated(motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_normal_001.bvh"),
+                         times),
+                m);
             double sum = 0;
             const auto start = std::chrono::steady_clock::now();
             motion::score_tiles(f, f, {.threads = cores}, [&](const motion::score_tile& tile) {
                 for (const float v : tile.scores) sum += v;
             });
-            const double result[3] = {peak_rss_mib(), static_cast<double>(f.frames) * f.frames / seconds_since(start), sum};
+            const double result[3] = {peak_rss_mib(),
+                                      static_cast<double>(f.frames) * f.frames / seconds_since(start), sum};
             const bool sent = write(channel[1], result, sizeof result) == static_cast<ssize_t>(sizeof result);
             _exit(sent ? 0 : 1);
         }
@@ -129,8 +139,9 @@ int main(int argc, char** argv) {
         close(channel[1]);
         if (!received) return 2;
         if (times == 1) first_peak = result[0];
-        std::printf("  %2dx (%5d frames, %11.0f pairs): peak %.1f MiB (%+.1f %%), %.3g pairs/s\n", times, a.frames * times,
-                    std::pow(a.frames * times, 2.0), result[0], 100 * (result[0] / first_peak - 1), result[1]);
+        std::printf("  %2dx (%5d frames, %11.0f pairs): peak %.1f MiB (%+.1f %%), %.3g pairs/s\n", times,
+                    a.frames * times, std::pow(a.frames * times, 2.0), result[0],
+                    100 * (result[0] / first_peak - 1), result[1]);
     }
     return 0;
 }

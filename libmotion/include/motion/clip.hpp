@@ -10,8 +10,8 @@
 namespace motion {
 
 struct clip {
-    std::string name;     ///< short name, e.g. the file's base name without ".bvh"
-    std::string source;   ///< where it came from (a path), for reports
+    std::string name;    ///< short name, e.g. the file's base name without ".bvh"
+    std::string source;  ///< where it came from (a path), for reports
     motion::skeleton skeleton;
     double frame_time = 1.0 / 30.0;  ///< seconds between frames, > 0
     int frames = 0;
@@ -27,16 +27,20 @@ struct clip {
     double duration() const { return frames * frame_time; }
 
     std::span<Eigen::Quaterniond> rotations_at(int frame) {
-        return {rotations.data() + static_cast<std::size_t>(frame) * points(), static_cast<std::size_t>(points())};
+        return {rotations.data() + static_cast<std::size_t>(frame) * points(),
+                static_cast<std::size_t>(points())};
     }
     std::span<const Eigen::Quaterniond> rotations_at(int frame) const {
-        return {rotations.data() + static_cast<std::size_t>(frame) * points(), static_cast<std::size_t>(points())};
+        return {rotations.data() + static_cast<std::size_t>(frame) * points(),
+                static_cast<std::size_t>(points())};
     }
     std::span<Eigen::Vector3d> translations_at(int frame) {
-        return {translations.data() + static_cast<std::size_t>(frame) * points(), static_cast<std::size_t>(points())};
+        return {translations.data() + static_cast<std::size_t>(frame) * points(),
+                static_cast<std::size_t>(points())};
     }
     std::span<const Eigen::Vector3d> translations_at(int frame) const {
-        return {translations.data() + static_cast<std::size_t>(frame) * points(), static_cast<std::size_t>(points())};
+        return {translations.data() + static_cast<std::size_t>(frame) * points(),
+                static_cast<std::size_t>(points())};
     }
 };
 

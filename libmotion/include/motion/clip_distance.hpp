@@ -11,9 +11,9 @@
 namespace motion {
 
 struct clip_comparison {
-    double distance = 0;          ///< mean frame score along the curve
-    blending_curve curve;         ///< (frame of A, frame of B) pairs, in the clips' frames at the metric's rate
-    int start_a = 0, start_b = 0; ///< the curve's first pair
+    double distance = 0;   ///< mean frame score along the curve
+    blending_curve curve;  ///< (frame of A, frame of B) pairs, in the clips' frames at the metric's rate
+    int start_a = 0, start_b = 0;  ///< the curve's first pair
     gait_period period_a, period_b;
     /// d(start_a' + p, start_b' + q) over one period of each, from each period's own start frame.
     Eigen::MatrixXf grid;
@@ -33,6 +33,7 @@ clip_comparison compare_clips(const frame_features& a, const frame_features& b, 
 /// Clip distances between every pair of clips: each clip's period found once, each pair compared
 /// once as (a, b) with a < b and mirrored, 0 on the diagonal. On `threads` threads (0: all
 /// cores); the same numbers for any count.
-Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads = 0, int slope_limit = 2);
+Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads = 0,
+                                    int slope_limit = 2);
 
 }  // namespace motion

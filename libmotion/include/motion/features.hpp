@@ -17,7 +17,7 @@ constexpr int track_padding = 64;
 /// Points of one term with a non-zero weight, their weights (the term's coefficient folded in),
 /// and their x, y, z tracks.
 struct weighted_points {
-    std::vector<int> points;   ///< skeleton indices
+    std::vector<int> points;  ///< skeleton indices
     std::vector<float> weights;
     track_matrix x, y, z;
 };
@@ -37,12 +37,12 @@ struct frame_features {
     metric scoring_metric;                 ///< the metric these were built for
     std::vector<std::string> point_names;  ///< the skeleton's, to check two clips match
     int frames = 0;
-    double frame_time = 0;                 ///< seconds, at the scoring rate
-    int window_half = 0;                   ///< h: the alignment window is 2h + 1 frames
+    double frame_time = 0;  ///< seconds, at the scoring rate
+    int window_half = 0;    ///< h: the alignment window is 2h + 1 frames
     int pelvis = 0;
-    double unit = 1;                       ///< file units per length unit
-    Eigen::Vector2d centre{0, 0};          ///< the pelvis' mean floor position (x, z), file units,
-                                           ///< subtracted before scaling to keep floats precise
+    double unit = 1;               ///< file units per length unit
+    Eigen::Vector2d centre{0, 0};  ///< the pelvis' mean floor position (x, z), file units,
+                                   ///< subtracted before scaling to keep floats precise
 
     /// The alignment's point cloud, frames x points, in double: its sums cancel heavily.
     std::vector<int> cloud_points;

@@ -18,13 +18,13 @@ namespace motion {
 struct fit_samples {
     metric base;
     std::vector<std::string> clips;
-    std::vector<std::string> point_names;  ///< the skeleton's
-    std::array<std::vector<int>, 3> points; ///< per term (angles, positions, velocities): scored points
+    std::vector<std::string> point_names;    ///< the skeleton's
+    std::array<std::vector<int>, 3> points;  ///< per term (angles, positions, velocities): scored points
     struct pair {
         int a = 0, b = 0;
-        double target = 0;                   ///< the perceptual distance
-        int steps = 0;                       ///< curve length
-        std::array<std::vector<float>, 3> x; ///< per term: points x steps, point-major
+        double target = 0;                    ///< the perceptual distance
+        int steps = 0;                        ///< curve length
+        std::array<std::vector<float>, 3> x;  ///< per term: points x steps, point-major
     };
     std::vector<pair> pairs;
 };
@@ -32,7 +32,8 @@ struct fit_samples {
 /// Samples every pair of the table that has a distance. The clips must be those of the table, in
 /// its order, at the base metric's rate and of one skeleton; the base metric's weights only choose
 /// which points are sampled (every point with a weight of its term) and the curves.
-fit_samples sample_for_fit(const std::vector<frame_features>& clips, const distance_table& table, int threads = 0);
+fit_samples sample_for_fit(const std::vector<frame_features>& clips, const distance_table& table,
+                           int threads = 0);
 
 struct fit_options {
     measure_kind kind = measure_kind::abs;
@@ -40,18 +41,19 @@ struct fit_options {
     int starts = 1000;
     std::uint64_t seed = 1;
     int threads = 0;
-    int folds = 5;            ///< for the cross-validated loss; < 2: none
-    int iterations = 300;     ///< per descent, at most
+    int folds = 5;         ///< for the cross-validated loss; < 2: none
+    int iterations = 300;  ///< per descent, at most
 };
 
 struct fit_result {
     metric fitted;
     measure_kind kind = measure_kind::abs;
-    double loss = 0;           ///< sum (P - s D)^2 / sum (P - mean P)^2 at the best scale s: 0 perfect, 1 no better than a constant
-    double scale = 0;          ///< s
+    double loss = 0;   ///< sum (P - s D)^2 / sum (P - mean P)^2 at the best scale s: 0 perfect, 1 no better
+                       ///< than a constant
+    double scale = 0;  ///< s
     double pearson = 0, spearman = 0;
-    double cv_loss = 0;        ///< the same loss on held-out pairs, over k folds (NaN without folds)
-    double cv_spearman = 0;    ///< rank correlation of held-out predictions with the table
+    double cv_loss = 0;      ///< the same loss on held-out pairs, over k folds (NaN without folds)
+    double cv_spearman = 0;  ///< rank correlation of held-out predictions with the table
     int starts = 0;
     /// Per term, per scored point: the fitted weight (coefficient folded in).
     std::array<std::vector<std::pair<std::string, double>>, 3> weights;

@@ -11,7 +11,7 @@ namespace motion {
 /// known), and what was expected. what() reads "file:line:column: message", the usual
 /// compiler form, so editors and CI logs link straight to the spot.
 class input_error : public std::runtime_error {
-public:
+  public:
     input_error(std::string file, int line, int column, std::string message);
     /// An error about a whole file or a config field, with no position in the text.
     input_error(std::string file, std::string message);
@@ -22,7 +22,7 @@ public:
     /// The message alone, without the location.
     const std::string& message() const { return message_; }
 
-private:
+  private:
     std::string file_;
     int line_ = 0;
     int column_ = 0;

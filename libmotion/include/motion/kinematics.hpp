@@ -17,10 +17,12 @@ struct world_motion {
     std::vector<Eigen::Quaterniond> rotations;  ///< world rotations; an end site has its parent's
 
     std::span<const Eigen::Vector3d> positions_at(int frame) const {
-        return {positions.data() + static_cast<std::size_t>(frame) * points, static_cast<std::size_t>(points)};
+        return {positions.data() + static_cast<std::size_t>(frame) * points,
+                static_cast<std::size_t>(points)};
     }
     std::span<const Eigen::Quaterniond> rotations_at(int frame) const {
-        return {rotations.data() + static_cast<std::size_t>(frame) * points, static_cast<std::size_t>(points)};
+        return {rotations.data() + static_cast<std::size_t>(frame) * points,
+                static_cast<std::size_t>(points)};
     }
 };
 

@@ -28,9 +28,9 @@ enum class term_kind { angles, positions, velocities };
 
 /// One of the metric's three terms: d_term(i, j) = sum_k w_k F(difference_k).
 struct metric_term {
-    double coefficient = 0;                ///< 0 leaves the term out
-    double default_weight = 1;             ///< the "*" weight: every point not named
-    std::map<std::string, double> weights; ///< per point name, >= 0
+    double coefficient = 0;                  ///< 0 leaves the term out
+    double default_weight = 1;               ///< the "*" weight: every point not named
+    std::map<std::string, double> weights;   ///< per point name, >= 0
     std::optional<motion::measure> measure;  ///< overrides the metric's measure
 
     /// A term with this coefficient, every point weighted 1, the metric's measure.

@@ -47,6 +47,7 @@ experiment design_trials(const std::vector<std::string>& clips, int trials, std:
 
 /// Runs a plan with a simulated participant: in each trial, of the six pairs shown, the one whose
 /// distance (clip_distances, indexed like plan.clips) plus Gaussian noise of `noise` is least.
-experiment simulate_votes(const experiment& plan, const Eigen::MatrixXd& clip_distances, double noise, std::uint64_t seed);
+experiment simulate_votes(const experiment& plan, const Eigen::MatrixXd& clip_distances, double noise,
+                          std::uint64_t seed);
 
 }  // namespace motion

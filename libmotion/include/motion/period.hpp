@@ -16,10 +16,10 @@ struct period_options {
 };
 
 struct gait_period {
-    int start_frame = 0;      ///< where the loop [start, start + period) closes best
-    int period_frames = 0;    ///< at the features' rate
+    int start_frame = 0;    ///< where the loop [start, start + period) closes best
+    int period_frames = 0;  ///< at the features' rate
     double period_seconds = 0;
-    double clarity = 0;       ///< 1 - mean score at the period / mean over all shifts: 1 is a perfect cycle
+    double clarity = 0;  ///< 1 - mean score at the period / mean over all shifts: 1 is a perfect cycle
     /// Mean score d(i, i + s) over i, for each shift s (entry 0 unused).
     std::vector<double> shift_scores;
 };

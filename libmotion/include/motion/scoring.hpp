@@ -21,7 +21,9 @@ struct score_tile {
     int rows() const { return row_end - row_begin; }
     int cols() const { return col_end - col_begin; }
     /// The score of frame pair (i, j), in A's and B's frame numbers.
-    float at(int i, int j) const { return scores[static_cast<std::size_t>(i - row_begin) * cols() + (j - col_begin)]; }
+    float at(int i, int j) const {
+        return scores[static_cast<std::size_t>(i - row_begin) * cols() + (j - col_begin)];
+    }
 };
 
 struct scoring_options {
@@ -46,7 +48,8 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
                  const tile_visitor& visit);
 
 /// All scores as an a.frames x b.frames matrix (row i: frame i of A).
-Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b, const scoring_options& options = {});
+Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b,
+                             const scoring_options& options = {});
 
 /// Scores of frames [i0, i1) of A against frames [j0, j1) of B, on the calling thread.
 Eigen::MatrixXf score_block(const frame_features& a, const frame_features& b, int i0, int i1, int j0, int j1);

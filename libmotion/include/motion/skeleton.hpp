@@ -16,10 +16,10 @@ enum class channel { x_position, y_position, z_position, x_rotation, y_rotation,
 /// named "<parent>_EndSite".
 struct skeleton_point {
     std::string name;
-    int parent = -1;                     ///< index of the parent point; -1 for the root
-    Eigen::Vector3d offset{0, 0, 0};     ///< rest translation from the parent, file units
+    int parent = -1;                  ///< index of the parent point; -1 for the root
+    Eigen::Vector3d offset{0, 0, 0};  ///< rest translation from the parent, file units
     bool end_site = false;
-    std::vector<channel> channels;       ///< in the order the file lists them
+    std::vector<channel> channels;  ///< in the order the file lists them
 };
 
 /// Points in depth-first file order, so parent < index for every point and forward

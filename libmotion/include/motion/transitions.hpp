@@ -31,7 +31,7 @@ struct transition_search_result {
     std::vector<transition_candidate> candidates;  ///< sorted by clips, then frames
     double threshold = 0;                          ///< the threshold applied
     std::uint64_t pairs_scored = 0;
-    std::uint64_t minima_found = 0;                ///< local minima before the threshold and the cap
+    std::uint64_t minima_found = 0;  ///< local minima before the threshold and the cap
 };
 
 /// Called now and then with the frame pairs scored so far and the total.
