@@ -11,8 +11,8 @@ namespace {
 
 // Columns are scored in blocks of a fixed width, so every temporary of the row kernels is a
 // fixed-size array on the stack that Eigen unrolls into whole vectors. A block may run past the
-// last frame into the tracks' zero padding; those columns are computed and dropped. Tiles use
-// wide blocks; the small grids of blending curves narrow ones, to waste less.
+// last column into the tracks' zero padding; those columns are computed and dropped. Narrow
+// blocks finish each row, so little is wasted on partial tiles and small grids.
 constexpr int wide_block = 64;
 constexpr int narrow_block = 16;
 static_assert(wide_block <= track_padding && narrow_block <= track_padding);
@@ -106,10 +106,7 @@ struct row_alignment {
 
 using prefix_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-template <int block_columns>
 class tile_kernel {
-    using array = block<block_columns>;
-
   public:
     tile_kernel(const frame_features& a, const frame_features& b) : a_(a), b_(b), h_(a.window_half) {}
 
@@ -118,22 +115,33 @@ class tile_kernel {
         const int cols = j1 - j0;
         out.resize(static_cast<std::size_t>(i1 - i0) * cols);
         cross_products(i0, i1, j0, j1);
-        for (int i = i0; i < i1; ++i)
-            for (int b0 = j0; b0 < j1; b0 += block_columns) {
-                const int b1 = std::min(j1, b0 + block_columns);
-                align_row(i, b0, b1);
-                array acc = array::Zero();
-                add_point_distances<true>(acc, i, b0, a_.positions, b_.positions,
-                                          a_.scoring_metric.measure_of(term_kind::positions));
-                add_point_distances<false>(acc, i, b0, a_.velocities, b_.velocities,
-                                           a_.scoring_metric.measure_of(term_kind::velocities));
-                add_rotations(acc, i, b0);
-                std::copy(acc.data(), acc.data() + (b1 - b0),
-                          out.begin() + static_cast<std::ptrdiff_t>(i - i0) * cols + (b0 - j0));
-            }
+        for (int i = i0; i < i1; ++i) {
+            float* row = out.data() + static_cast<std::ptrdiff_t>(i - i0) * cols - j0;
+            // Wide blocks while many columns remain, then narrow ones, so little is computed past j1.
+            for (int b0 = j0; b0 < j1;)
+                b0 = j1 - b0 > 3 * narrow_block ? score_columns<wide_block>(i, b0, j1, row)
+                                                : score_columns<narrow_block>(i, b0, j1, row);
+        }
     }
 
   private:
+    /// Scores frame i of A against the block of `width` columns from b0 (those before j1 kept)
+    /// into row[b0 ..]. Returns where the next block starts.
+    template <int width>
+    int score_columns(int i, int b0, int j1, float* row) {
+        const int b1 = std::min(j1, b0 + width);
+        row_alignment<width> align;
+        align_row(align, i, b0, b1);
+        block<width> acc = block<width>::Zero();
+        add_point_distances<true>(align, acc, i, b0, a_.positions, b_.positions,
+                                  a_.scoring_metric.measure_of(term_kind::positions));
+        add_point_distances<false>(align, acc, i, b0, a_.velocities, b_.velocities,
+                                   a_.scoring_metric.measure_of(term_kind::velocities));
+        add_rotations(align, acc, i, b0);
+        std::copy(acc.data(), acc.data() + (b1 - b0), row + b0);
+        return b1;
+    }
+
     /// Per frame pair of the tile and its window halo: sum_k w (x x' + z z') and sum_k w (x z' - x' z),
     /// as matrix products, then summed along diagonals so any window's sum is two look-ups. Row
     /// and column 0 of the prefix matrices are zeros, so a sum from the halo's first frame needs
@@ -170,13 +178,14 @@ class tile_kernel {
     }
 
     /// Fills the alignment of columns [j0, j1); the rest of the block gets the identity.
-    void align_row(int i, int j0, int j1) {
+    template <int width>
+    void align_row(row_alignment<width>& align_, int i, int j0, int j1) const {
         const bool full_windows = i >= h_ && i + h_ < a_.frames && j0 >= h_ && j1 + h_ <= b_.frames;
-        if (full_windows && j1 - j0 == block_columns) {
-            align_block(i, j0);
+        if (full_windows && j1 - j0 == width) {
+            align_block(align_, i, j0);
             return;
         }
-        for (int c = j1 - j0; c < block_columns; ++c) {
+        for (int c = j1 - j0; c < width; ++c) {
             align_.cos[c] = align_.half_cos[c] = 1;
             align_.sin[c] = align_.half_sin[c] = align_.x0[c] = align_.z0[c] = 0;
         }
@@ -206,8 +215,9 @@ class tile_kernel {
 
     /// align_row for a whole block whose windows all hold 2h + 1 frame pairs: the same closed form
     /// as solve_floor_fit, vectorized over the block's columns (in double, for the cancellation).
-    void align_block(int i, int j0) {
-        using wide = Eigen::Array<double, block_columns, 1>;
+    template <int width>
+    void align_block(row_alignment<width>& align_, int i, int j0) const {
+        using wide = Eigen::Array<double, width, 1>;
         using wide_map = Eigen::Map<const wide>;
         const double w = (2 * h_ + 1) * a_.cloud_weights.sum();
         const double x = a_.prefix_wx[i + h_ + 1] - a_.prefix_wx[i - h_];
@@ -235,13 +245,13 @@ class tile_kernel {
 
     /// Positions (moved by the whole alignment) or velocities (turned only) of A's frame i
     /// against the block of B's frames from j0: acc += w F(|p_A - T p_B|) per point.
-    template <bool moved>
-    void add_point_distances(array& acc, int i, int j0, const weighted_points& pa, const weighted_points& pb,
-                             const measure& f) {
+    template <bool moved, int width>
+    void add_point_distances(const row_alignment<width>& align_, block<width>& acc, int i, int j0,
+                             const weighted_points& pa, const weighted_points& pb, const measure& f) const {
         for (std::size_t p = 0; p < pa.points.size(); ++p) {
             const int k = static_cast<int>(p);
-            const auto bx = segment<block_columns>(pb.x, k, j0), by = segment<block_columns>(pb.y, k, j0),
-                       bz = segment<block_columns>(pb.z, k, j0);
+            const auto bx = segment<width>(pb.x, k, j0), by = segment<width>(pb.y, k, j0),
+                       bz = segment<width>(pb.z, k, j0);
             const auto turned_x = align_.cos * bx + align_.sin * bz;
             const auto turned_z = align_.cos * bz - align_.sin * bx;
             const auto squared = [&](const auto& dx, const auto& dz) {
@@ -257,22 +267,24 @@ class tile_kernel {
         }
     }
 
-    void add_rotations(array& acc, int i, int j0) {
+    template <int width>
+    void add_rotations(const row_alignment<width>& align_, block<width>& acc, int i, int j0) const {
+        using array = block<width>;
         const measure& f = a_.scoring_metric.measure_of(term_kind::angles);
         if (a_.pelvis_weight > 0) {
             // B's pelvis turned by the yaw: q_y(theta) * q_B, with q_y = (cos theta/2, 0, sin theta/2, 0).
             const auto& qa = a_.pelvis_rotation;
-            const auto bw = segment<block_columns>(b_.pelvis_rotation, 0, j0),
-                       bx = segment<block_columns>(b_.pelvis_rotation, 1, j0);
-            const auto by = segment<block_columns>(b_.pelvis_rotation, 2, j0),
-                       bz = segment<block_columns>(b_.pelvis_rotation, 3, j0);
+            const auto bw = segment<width>(b_.pelvis_rotation, 0, j0),
+                       bx = segment<width>(b_.pelvis_rotation, 1, j0);
+            const auto by = segment<width>(b_.pelvis_rotation, 2, j0),
+                       bz = segment<width>(b_.pelvis_rotation, 3, j0);
             const array& ch = align_.half_cos;
             const array& sh = align_.half_sin;
             const array turned_w = ch * bw - sh * by, turned_x = ch * bx + sh * bz;
             const array turned_y = ch * by + sh * bw, turned_z = ch * bz - sh * bx;
             add_measured(acc, a_.pelvis_weight,
-                         rotation_angle<block_columns>(qa(0, i), qa(1, i), qa(2, i), qa(3, i), turned_w,
-                                                       turned_x, turned_y, turned_z),
+                         rotation_angle<width>(qa(0, i), qa(1, i), qa(2, i), qa(3, i), turned_w, turned_x,
+                                               turned_y, turned_z),
                          f);
         }
         const weighted_rotations& ra = a_.local_rotations;
@@ -280,10 +292,9 @@ class tile_kernel {
         for (std::size_t p = 0; p < ra.joints.size(); ++p) {
             const int k = static_cast<int>(p);
             add_measured(acc, ra.weights[p],
-                         rotation_angle<block_columns>(
-                             ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i),
-                             segment<block_columns>(rb.w, k, j0), segment<block_columns>(rb.x, k, j0),
-                             segment<block_columns>(rb.y, k, j0), segment<block_columns>(rb.z, k, j0)),
+                         rotation_angle<width>(ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i),
+                                               segment<width>(rb.w, k, j0), segment<width>(rb.x, k, j0),
+                                               segment<width>(rb.y, k, j0), segment<width>(rb.z, k, j0)),
                          f);
         }
     }
@@ -293,7 +304,6 @@ class tile_kernel {
     const int h_;
     int row0_ = 0, col0_ = 0;
     prefix_matrix dot_, cross_;
-    row_alignment<block_columns> align_;
 };
 
 }  // namespace
@@ -324,7 +334,7 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
     std::mutex visiting;
     parallel_for(static_cast<std::size_t>(tiles), options.threads, [&](std::size_t t) {
         thread_local std::vector<float> scores;  // kept across the tiles a thread takes
-        tile_kernel<wide_block> kernel(a, b);
+        tile_kernel kernel(a, b);
         score_tile tile;
         tile.core_row_begin = static_cast<int>(t / tile_cols) * size;
         tile.core_row_end = std::min(a.frames, tile.core_row_begin + size);
@@ -349,10 +359,7 @@ Eigen::MatrixXf score_block(const frame_features& a, const frame_features& b, in
                             int j1) {
     check_comparable(a, b);
     std::vector<float> scores;
-    if (j1 - j0 <= narrow_block)
-        tile_kernel<narrow_block>(a, b).run(i0, i1, j0, j1, scores);
-    else
-        tile_kernel<wide_block>(a, b).run(i0, i1, j0, j1, scores);
+    tile_kernel(a, b).run(i0, i1, j0, j1, scores);
     return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
         scores.data(), i1 - i0, j1 - j0);
 }
