@@ -182,3 +182,22 @@ TEST_CASE("fitted to random votes, the cross-validated fit is no better than cha
     CHECK(fit.cv_loss > 0.9);  // no better than predicting the mean
     CHECK(std::abs(fit.cv_spearman) < 0.3);
 }
+
+TEST_CASE("a fit is the same for a seed whatever the thread count", "[fitting][data]") {
+    std::vector<std::string> names;
+    const auto clips = walks(motion::default_metric(), &names);
+    const auto votes =
+        motion::simulate_votes(motion::design_trials(names, 400, 8), motion::clip_distance_table(clips), 0.1, 9);
+    const auto samples = motion::sample_for_fit(clips, motion::make_distance_table(votes));
+    motion::fit_options options;
+    options.kind = motion::measure_kind::sigmoid;
+    options.starts = 12;
+    options.folds = 3;
+    options.threads = 1;
+    const auto one = motion::fit_metric(samples, options);
+    options.threads = 2;
+    const auto two = motion::fit_metric(samples, options);
+    CHECK(motion::metric_to_json(one.fitted) == motion::metric_to_json(two.fitted));
+    CHECK(one.loss == two.loss);
+    CHECK(one.cv_loss == two.cv_loss);
+}
