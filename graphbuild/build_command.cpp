@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <motion/atomic_file.hpp>
+#include <motion/files.hpp>
 #include <motion/bvh.hpp>
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 #include <iostream>
-#include <motion/atomic_file.hpp>
+#include <motion/files.hpp>
 #include <motion/bvh.hpp>
 #include <motion/clip_distance.hpp>
 #include <motion/period.hpp>

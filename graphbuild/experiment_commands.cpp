@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <motion/atomic_file.hpp>
+#include <motion/files.hpp>
 #include <motion/bvh.hpp>
 #include <motion/clip_distance.hpp>
 #include <motion/fitting.hpp>

@@ -1,5 +1,5 @@
 #include <iostream>
-#include <motion/atomic_file.hpp>
+#include <motion/files.hpp>
 #include <motion/bvh.hpp>
 #include <motion/input_error.hpp>
 #include <motion/kinematics.hpp>

@@ -1,6 +1,6 @@
 #include "graph_json.hpp"
 
-#include <fstream>
+#include <motion/files.hpp>
 #include <motion/input_error.hpp>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -100,13 +100,10 @@ std::string to_json(const graph_document& doc) {
 }
 
 graph_document load_graph_json(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw motion::input_error(path.string(), "cannot open file");
-    std::stringstream text;
-    text << in.rdbuf();
+    const std::string text = motion::read_text_file(path);
     graph_document doc;
     try {
-        const json j = json::parse(text.str());
+        const json j = json::parse(text);
         if (j.at("format") != "motiongraph-graph/1")
             throw motion::input_error(path.string(), "format: expected \"motiongraph-graph/1\"");
         doc.metric = motion::parse_metric(j.at("metric").dump(), path.string() + " (metric)");

@@ -4,7 +4,7 @@
 
 #include <array>
 #include <cstdio>
-#include <motion/atomic_file.hpp>
+#include <motion/files.hpp>
 #include <motion/input_error.hpp>
 #include <ostream>
 #include <string>

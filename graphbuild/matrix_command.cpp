@@ -1,6 +1,6 @@
 #include <charconv>
 #include <iostream>
-#include <motion/atomic_file.hpp>
+#include <motion/files.hpp>
 #include <motion/bvh.hpp>
 #include <motion/minima.hpp>
 #include <motion/scoring.hpp>

@@ -1,6 +1,6 @@
 add_library(motion
   src/alignment.cpp
-  src/atomic_file.cpp
+  src/files.cpp
   src/blend.cpp
   src/bvh.cpp
   src/clip_distance.cpp

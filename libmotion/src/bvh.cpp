@@ -2,13 +2,11 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <motion/atomic_file.hpp>
+#include <motion/files.hpp>
 #include <motion/bvh.hpp>
 #include <motion/input_error.hpp>
 #include <numbers>
 #include <ostream>
-#include <sstream>
 #include <unordered_map>
 
 #include "euler.hpp"
@@ -395,12 +393,7 @@ clip parse_bvh(std::string_view text, std::string name) {
 }
 
 clip load_bvh(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw input_error(path.string(), "cannot open file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    if (in.bad()) throw input_error(path.string(), "cannot read file");
-    clip c = parse_bvh(buffer.str(), path.string());
+    clip c = parse_bvh(read_text_file(path), path.string());
     c.name = path.stem().string();
     return c;
 }

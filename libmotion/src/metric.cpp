@@ -1,6 +1,6 @@
 #include <cmath>
-#include <fstream>
 #include <limits>
+#include <motion/files.hpp>
 #include <motion/input_error.hpp>
 #include <motion/metric.hpp>
 #include <nlohmann/json.hpp>
@@ -220,11 +220,7 @@ metric parse_metric(std::string_view json_text, std::string source) {
 }
 
 metric load_metric(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw input_error(path.string(), "cannot open file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    return parse_metric(buffer.str(), path.string());
+    return parse_metric(read_text_file(path), path.string());
 }
 
 std::string metric_to_json(const metric& m, int indent) {

@@ -1,14 +1,13 @@
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
+#include <motion/files.hpp>
 #include <motion/input_error.hpp>
 #include <motion/perceptual.hpp>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
-#include <sstream>
 
 namespace motion {
 namespace {
@@ -93,11 +92,7 @@ experiment parse_experiment(std::string_view json_text, std::string source, bool
 }
 
 experiment load_experiment(const std::filesystem::path& path, bool plan) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw input_error(path.string(), "cannot open file");
-    std::stringstream text;
-    text << in.rdbuf();
-    return parse_experiment(text.str(), path.string(), plan);
+    return parse_experiment(read_text_file(path), path.string(), plan);
 }
 
 std::string experiment_to_json(const experiment& e) {

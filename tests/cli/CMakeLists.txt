@@ -138,3 +138,4 @@ cli_test(table_bad_votes EXIT 1 ARGS table ${work}/bad_votes.json --csv ${work}/
 cli_test(fit_missing_clip EXIT 1 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json --out ${work}/never.json
          NO_FILE ${work}/never.json
          STDERR "graphbuild: error: ${work}/votes.json: clip 'walk_brisk' is not among the --clips files")
+cli_test(info_folder EXIT 1 ARGS info ${work} STDERR "graphbuild: error: ${work}: is a folder, not a file")

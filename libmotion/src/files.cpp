@@ -1,10 +1,22 @@
 #include <fstream>
-#include <motion/atomic_file.hpp>
+#include <motion/files.hpp>
 #include <motion/input_error.hpp>
 #include <random>
+#include <sstream>
 #include <system_error>
 
 namespace motion {
+
+std::string read_text_file(const std::filesystem::path& path) {
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error)) throw input_error(path.string(), "is a folder, not a file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw input_error(path.string(), "cannot open file");
+    std::stringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw input_error(path.string(), "cannot read file");
+    return text.str();
+}
 
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write) {
