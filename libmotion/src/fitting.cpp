@@ -107,7 +107,7 @@ int measure_parameters(measure_kind kind) {
 class fit_model {
   public:
     fit_model(const fit_samples& samples, const std::vector<int>& pairs, const fit_options& options)
-        : samples_(samples), pairs_(pairs), kind_(options.kind) {
+        : pairs_(pairs), kind_(options.kind) {
         for (int t = 0; t < 3; ++t)
             if (options.terms[t])
                 for (std::size_t p = 0; p < samples.points[t].size(); ++p)
@@ -115,7 +115,7 @@ class fit_model {
         // Every difference of every pair and column, contiguous per (pair, column).
         std::vector<float> all;
         for (const int pair : pairs_) {
-            const auto& s = samples_.pairs[pair];
+            const auto& s = samples.pairs[pair];
             for (const auto& [t, p] : columns_) {
                 segments_.push_back({static_cast<Eigen::Index>(all.size()), s.steps});
                 all.insert(all.end(), s.x[t].begin() + static_cast<std::ptrdiff_t>(p) * s.steps,
@@ -185,7 +185,6 @@ class fit_model {
         return out;
     }
 
-    const fit_samples& samples_;
     std::vector<int> pairs_;
     measure_kind kind_;
     std::vector<std::pair<int, int>> columns_;  ///< (term, index into the term's points)
