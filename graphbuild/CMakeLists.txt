@@ -9,6 +9,7 @@ add_library(graphbuild_core STATIC
   motion_graph.cpp
   progress.cpp
   synthesis.cpp
+  tables.cpp
 )
 target_include_directories(graphbuild_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graphbuild_core PUBLIC motion::motion Boost::graph PRIVATE nlohmann_json::nlohmann_json PNG::PNG

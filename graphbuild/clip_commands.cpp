@@ -2,15 +2,16 @@
 
 #include <filesystem>
 #include <iostream>
-#include <motion/files.hpp>
 #include <motion/bvh.hpp>
 #include <motion/clip_distance.hpp>
+#include <motion/files.hpp>
 #include <motion/period.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "heatmap.hpp"
 #include "options.hpp"
+#include "tables.hpp"
 
 namespace graphbuild {
 namespace {
@@ -138,26 +139,9 @@ void add_distances_command(CLI::App& app) {
             names.push_back(std::filesystem::path(file).stem().string());
         }
         const Eigen::MatrixXd table = motion::clip_distance_table(features, opts->threads);
-        if (!opts->csv.empty())
-            motion::write_file_atomically(opts->csv, [&](std::ostream& out) {
-                out << "clip";
-                for (const auto& n : names) out << ',' << n;
-                out << '\n';
-                for (std::size_t a = 0; a < names.size(); ++a) {
-                    out << names[a];
-                    for (std::size_t b = 0; b < names.size(); ++b) out << ',' << json(table(a, b)).dump();
-                    out << '\n';
-                }
-            });
-        if (opts->json || opts->csv.empty()) {
-            json rows = json::array();
-            for (std::size_t a = 0; a < names.size(); ++a) {
-                json row = json::array();
-                for (std::size_t b = 0; b < names.size(); ++b) row.push_back(table(a, b));
-                rows.push_back(std::move(row));
-            }
-            std::cout << json{{"clips", names}, {"distances", rows}}.dump() << "\n";
-        }
+        if (!opts->csv.empty()) write_table_csv(opts->csv, names, table);
+        if (opts->json || opts->csv.empty())
+            std::cout << json{{"clips", names}, {"distances", table_json(table)}}.dump() << "\n";
     });
 }
 

@@ -3,9 +3,9 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <motion/files.hpp>
 #include <motion/bvh.hpp>
 #include <motion/clip_distance.hpp>
+#include <motion/files.hpp>
 #include <motion/fitting.hpp>
 #include <motion/input_error.hpp>
 #include <motion/perceptual.hpp>
@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "tables.hpp"
 
 namespace graphbuild {
 namespace {
@@ -38,17 +39,6 @@ std::vector<motion::frame_features> experiment_features(const motion::experiment
         features.push_back(motion::make_features(motion::load_bvh(found->second), m));
     }
     return features;
-}
-
-json matrix_json(const Eigen::MatrixXd& m) {
-    json rows = json::array();
-    for (Eigen::Index a = 0; a < m.rows(); ++a) {
-        json row = json::array();
-        for (Eigen::Index b = 0; b < m.cols(); ++b)
-            row.push_back(std::isfinite(m(a, b)) ? json(m(a, b)) : json(nullptr));
-        rows.push_back(std::move(row));
-    }
-    return rows;
 }
 
 motion::measure_kind measure_from_name(const std::string& name) {
@@ -119,27 +109,12 @@ void add_table_command(CLI::App& app) {
     cmd->add_flag("--json", opts->json, "Print JSON with the counts");
     cmd->callback([opts] {
         const auto table = motion::make_distance_table(motion::load_experiment(opts->votes));
-        if (!opts->csv.empty())
-            motion::write_file_atomically(opts->csv, [&](std::ostream& out) {
-                out << "clip";
-                for (const auto& n : table.clips) out << ',' << n;
-                out << '\n';
-                for (std::size_t a = 0; a < table.clips.size(); ++a) {
-                    out << table.clips[a];
-                    for (std::size_t b = 0; b < table.clips.size(); ++b) {
-                        out << ',';
-                        const double d =
-                            table.distance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
-                        if (std::isfinite(d)) out << json(d).dump();
-                    }
-                    out << '\n';
-                }
-            });
+        if (!opts->csv.empty()) write_table_csv(opts->csv, table.clips, table.distance);
         if (opts->json || opts->csv.empty())
             std::cout << json{{"clips", table.clips},
-                              {"distances", matrix_json(table.distance)},
-                              {"shown", matrix_json(table.shown.cast<double>())},
-                              {"chosen", matrix_json(table.chosen.cast<double>())}}
+                              {"distances", table_json(table.distance)},
+                              {"shown", table_json(table.shown.cast<double>())},
+                              {"chosen", table_json(table.chosen.cast<double>())}}
                              .dump()
                       << "\n";
     });
