@@ -1,4 +1,5 @@
 #include <motion/blend.hpp>
+#include <motion/kinematics.hpp>
 
 namespace motion {
 
@@ -11,19 +12,17 @@ pose placed_pose(const clip& c, int frame, const floor_alignment& where, int pel
     pose out;
     out.rotations.assign(c.rotations_at(frame).begin(), c.rotations_at(frame).end());
     out.translations.assign(c.translations_at(frame).begin(), c.translations_at(frame).end());
-    // The pelvis' world transform, and where the joints above it put it when they are at rest.
-    Eigen::Quaterniond rotation = out.rotations[pelvis];
-    Eigen::Vector3d position = out.translations[pelvis];
+    // The pelvis carries its world transform; the joints above it are put at rest, where they
+    // only add up their offsets.
+    const world_transform world = point_world_transform(c, frame, pelvis);
     Eigen::Vector3d rest_above = Eigen::Vector3d::Zero();
     for (int k = c.skeleton.points[pelvis].parent; k >= 0; k = c.skeleton.points[k].parent) {
-        position = out.translations[k] + out.rotations[k] * position;
-        rotation = out.rotations[k] * rotation;
         rest_above += c.skeleton.points[k].offset;
         out.rotations[k] = Eigen::Quaterniond::Identity();
         out.translations[k] = c.skeleton.points[k].offset;
     }
-    out.rotations[pelvis] = where.rotation() * rotation;
-    out.translations[pelvis] = where.apply(position) - rest_above;
+    out.rotations[pelvis] = where.rotation() * world.rotation;
+    out.translations[pelvis] = where.apply(world.position) - rest_above;
     return out;
 }
 

@@ -2,8 +2,8 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <motion/files.hpp>
 #include <motion/bvh.hpp>
+#include <motion/files.hpp>
 #include <motion/input_error.hpp>
 #include <numbers>
 #include <ostream>

@@ -44,20 +44,12 @@ void store(track_matrix& w, track_matrix& x, track_matrix& y, track_matrix& z, E
     z(row, frame) = static_cast<float>(q.z());
 }
 
-/// The pelvis' world position at one frame, from the chain above it alone.
-Eigen::Vector3d pelvis_position(const clip& c, int frame, int pelvis) {
-    Eigen::Vector3d position = c.translations_at(frame)[pelvis];
-    for (int k = c.skeleton.points[pelvis].parent; k >= 0; k = c.skeleton.points[k].parent)
-        position = c.translations_at(frame)[k] + c.rotations_at(frame)[k] * position;
-    return position;
-}
-
 }  // namespace
 
 frame_features make_features(const clip& original, const metric& m) {
     // Resample only when needed: a copy of a long clip would be most of the memory used here.
     std::optional<clip> resampled;
-    if (m.fps && std::abs(*m.fps * original.frame_time - 1.0) > 1e-6) resampled = at_rate(original, m.fps);
+    if (needs_resampling(original, m.fps)) resampled = resample(original, *m.fps);
     const clip& c = resampled ? *resampled : original;
 
     frame_features out;
@@ -69,7 +61,7 @@ frame_features make_features(const clip& original, const metric& m) {
     out.window_half = m.window_half(c.fps());
     out.pelvis = find_pelvis(c);
     out.unit = m.length_unit.value_or(auto_length_unit(c.skeleton, out.pelvis));
-    for (int f = 0; f < c.frames; ++f) out.centre += pelvis_position(c, f, out.pelvis)({0, 2});
+    for (int f = 0; f < c.frames; ++f) out.centre += point_world_transform(c, f, out.pelvis).position({0, 2});
     out.centre /= c.frames;
 
     const auto angle_weights = point_weights(m, term_kind::angles, c.skeleton, out.pelvis);

@@ -9,7 +9,8 @@ namespace motion {
 
 std::string read_text_file(const std::filesystem::path& path) {
     std::error_code error;
-    if (std::filesystem::is_directory(path, error)) throw input_error(path.string(), "is a folder, not a file");
+    if (std::filesystem::is_directory(path, error))
+        throw input_error(path.string(), "is a folder, not a file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw input_error(path.string(), "cannot open file");
     std::stringstream text;

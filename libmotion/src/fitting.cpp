@@ -9,15 +9,12 @@
 #include <random>
 
 #include "floor_fit.hpp"
+#include "random.hpp"
 
 namespace motion {
 namespace {
 
 constexpr std::array<term_kind, 3> all_terms{term_kind::angles, term_kind::positions, term_kind::velocities};
-
-double uniform(std::mt19937_64& random, double low, double high) {
-    return low + (high - low) * static_cast<double>(random() >> 11) * 0x1.0p-53;
-}
 
 /// The differences of one frame pair, per term and scored point, as the frame metric sees them.
 void sample_pair(const frame_features& a, const frame_features& b, int i, int j, fit_samples::pair& out) {
@@ -161,7 +158,7 @@ class fit_model {
         const double dd = d.squaredNorm();
         const double s = dd > 0 ? p.dot(d) / dd : 0;
         if (scale) *scale = s;
-        return (p - s * d).squaredNorm() / std::max(spread_, 1e-300);
+        return (p - s * d).squaredNorm() / spread();
     }
 
     /// d loss / d D for predictions D (the best scale moves with D; its own derivative is 0).
@@ -169,7 +166,7 @@ class fit_model {
         const Eigen::Map<const Eigen::VectorXd> p(target_.data(), static_cast<Eigen::Index>(target_.size()));
         const double dd = d.squaredNorm();
         const double s = dd > 0 ? p.dot(d) / dd : 0;
-        return -2 * s * (p - s * d) / std::max(spread_, 1e-300);
+        return -2 * s * (p - s * d) / spread();
     }
 
   private:
@@ -258,10 +255,11 @@ double descend_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::
 start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64& random, int iterations) {
     start_result r;
     r.weights.resize(model.columns());
-    for (auto& w : r.weights) w = uniform(random, 0, 1);
+    for (auto& w : r.weights) w = detail::uniform(random, 0, 1);
     r.weights /= r.weights.sum();
-    if (kind == measure_kind::sigmoid) r.theta = {uniform(random, 1, 30), uniform(random, 0, 1)};
-    if (kind == measure_kind::power) r.theta = {uniform(random, 0.1, 2), 0};
+    if (kind == measure_kind::sigmoid)
+        r.theta = {detail::uniform(random, 1, 30), detail::uniform(random, 0, 1)};
+    if (kind == measure_kind::power) r.theta = {detail::uniform(random, 0.1, 2), 0};
     const int parameters = measure_parameters(kind);
     Eigen::MatrixXd m, d1, d2;
     model.tables(r.theta, parameters > 0, m, d1, d2);

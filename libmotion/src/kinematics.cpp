@@ -34,6 +34,15 @@ world_motion forward_kinematics(const clip& c) {
     return m;
 }
 
+world_transform point_world_transform(const clip& c, int frame, int point) {
+    world_transform g{c.rotations_at(frame)[point], c.translations_at(frame)[point]};
+    for (int k = c.skeleton.points[point].parent; k >= 0; k = c.skeleton.points[k].parent) {
+        g.position = c.translations_at(frame)[k] + c.rotations_at(frame)[k] * g.position;
+        g.rotation = c.rotations_at(frame)[k] * g.rotation;
+    }
+    return g;
+}
+
 std::vector<Eigen::Vector3d> velocities(const world_motion& m) {
     std::vector<Eigen::Vector3d> v(m.positions.size(), Eigen::Vector3d::Zero());
     if (m.frames < 2) return v;

@@ -9,6 +9,8 @@
 #include <random>
 #include <set>
 
+#include "random.hpp"
+
 namespace motion {
 namespace {
 
@@ -16,17 +18,6 @@ using json = nlohmann::ordered_json;
 
 /// The six pairs of four shown clips, as index pairs into `shown`.
 constexpr std::array<std::pair<int, int>, 6> pairs_of_four{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
-
-/// A uniform double in [0, 1) from the generator's bits: the same on every platform.
-double uniform(std::mt19937_64& random) {
-    return static_cast<double>(random() >> 11) * 0x1.0p-53;
-}
-
-/// A standard normal sample (Box-Muller), for the same reason.
-double gaussian(std::mt19937_64& random) {
-    const double u = 1.0 - uniform(random), v = uniform(random);
-    return std::sqrt(-2 * std::log(u)) * std::cos(2 * 3.141592653589793 * v);
-}
 
 }  // namespace
 
@@ -190,7 +181,7 @@ experiment simulate_votes(const experiment& plan, const Eigen::MatrixXd& clip_di
         double best = std::numeric_limits<double>::infinity();
         for (const auto& [x, y] : pairs_of_four) {
             const double seen =
-                clip_distances(index.at(t.shown[x]), index.at(t.shown[y])) + noise * gaussian(random);
+                clip_distances(index.at(t.shown[x]), index.at(t.shown[y])) + noise * detail::gaussian(random);
             if (seen < best) {
                 best = seen;
                 t.chosen = {t.shown[x], t.shown[y]};

@@ -31,9 +31,12 @@ clip resample(const clip& c, double fps) {
     return out;
 }
 
+bool needs_resampling(const clip& c, std::optional<double> fps) {
+    return fps && std::abs(*fps * c.frame_time - 1.0) > 1e-6;
+}
+
 clip at_rate(const clip& c, std::optional<double> fps) {
-    if (!fps || std::abs(*fps * c.frame_time - 1.0) <= 1e-6) return c;
-    return resample(c, *fps);
+    return needs_resampling(c, fps) ? resample(c, *fps) : c;
 }
 
 }  // namespace motion

@@ -116,19 +116,19 @@ class tile_kernel {
         out.resize(static_cast<std::size_t>(i1 - i0) * cols);
         cross_products(i0, i1, j0, j1);
         for (int i = i0; i < i1; ++i) {
-            float* row = out.data() + static_cast<std::ptrdiff_t>(i - i0) * cols - j0;
+            float* row = out.data() + static_cast<std::ptrdiff_t>(i - i0) * cols;  // column j0
             // Wide blocks while many columns remain, then narrow ones, so little is computed past j1.
             for (int b0 = j0; b0 < j1;)
-                b0 = j1 - b0 > 3 * narrow_block ? score_columns<wide_block>(i, b0, j1, row)
-                                                : score_columns<narrow_block>(i, b0, j1, row);
+                b0 = j1 - b0 > 3 * narrow_block ? score_columns<wide_block>(i, b0, j1, row + (b0 - j0))
+                                                : score_columns<narrow_block>(i, b0, j1, row + (b0 - j0));
         }
     }
 
   private:
     /// Scores frame i of A against the block of `width` columns from b0 (those before j1 kept)
-    /// into row[b0 ..]. Returns where the next block starts.
+    /// into out[0 ..]. Returns where the next block starts.
     template <int width>
-    int score_columns(int i, int b0, int j1, float* row) {
+    int score_columns(int i, int b0, int j1, float* out) {
         const int b1 = std::min(j1, b0 + width);
         row_alignment<width> align;
         align_row(align, i, b0, b1);
@@ -138,7 +138,7 @@ class tile_kernel {
         add_point_distances<false>(align, acc, i, b0, a_.velocities, b_.velocities,
                                    a_.scoring_metric.measure_of(term_kind::velocities));
         add_rotations(align, acc, i, b0);
-        std::copy(acc.data(), acc.data() + (b1 - b0), row + b0);
+        std::copy(acc.data(), acc.data() + (b1 - b0), out);
         return b1;
     }
 

@@ -53,6 +53,11 @@ bool fits(int i, int j, int na, int nb, bool same_clip, int half) {
     return i - half >= 0 && i + half < na && j - half >= 0 && j + half + 1 < nb;
 }
 
+/// Order of candidates within one clip pair.
+bool by_frames(const transition_candidate& x, const transition_candidate& y) {
+    return std::tie(x.from_frame, x.to_frame) < std::tie(y.from_frame, y.to_frame);
+}
+
 }  // namespace
 
 transition_search_result find_transition_candidates(const std::vector<frame_features>& clips,
@@ -94,9 +99,7 @@ transition_search_result find_transition_candidates(const std::vector<frame_feat
                 if (progress) progress(done, total);
             });
             // Tiles arrive in any order: sort, so the result does not depend on the threads.
-            std::sort(pair_minima.begin(), pair_minima.end(), [](const auto& x, const auto& y) {
-                return std::tie(x.from_frame, x.to_frame) < std::tie(y.from_frame, y.to_frame);
-            });
+            std::sort(pair_minima.begin(), pair_minima.end(), by_frames);
             minima.insert(minima.end(), pair_minima.begin(), pair_minima.end());
         }
     result.pairs_scored = total;
@@ -116,9 +119,7 @@ transition_search_result find_transition_candidates(const std::vector<frame_feat
             std::stable_sort(kept.begin(), kept.end(),
                              [](const auto& x, const auto& y) { return x.score < y.score; });
             kept.resize(*options.cap_per_pair);
-            std::sort(kept.begin(), kept.end(), [](const auto& x, const auto& y) {
-                return std::tie(x.from_frame, x.to_frame) < std::tie(y.from_frame, y.to_frame);
-            });
+            std::sort(kept.begin(), kept.end(), by_frames);
         }
         result.candidates.insert(result.candidates.end(), kept.begin(), kept.end());
         pair_begin = pair_end;

@@ -34,6 +34,15 @@ world_motion forward_kinematics(const clip& c);
 void forward_kinematics(const clip& c, int frame, std::span<Eigen::Vector3d> positions,
                         std::span<Eigen::Quaterniond> rotations);
 
+/// One point's world transform.
+struct world_transform {
+    Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+/// One point's world transform at one frame, from the chain above it alone.
+world_transform point_world_transform(const clip& c, int frame, int point);
+
 /// Velocities of every point in file units per second: central differences, one-sided at the
 /// first and last frame; all zero for a one-frame motion. frames x points like the positions.
 std::vector<Eigen::Vector3d> velocities(const world_motion& m);

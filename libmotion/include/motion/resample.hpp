@@ -11,6 +11,9 @@ namespace motion {
 /// last frame is the last sample at or before the clip's last frame time.
 clip resample(const clip& c, double fps);
 
+/// Whether `fps` asks for another rate than the clip's: false when empty or within 1e-6.
+bool needs_resampling(const clip& c, std::optional<double> fps);
+
 /// The clip at the rate `fps` asks for: itself when fps is empty or already its rate (within
 /// 1e-6), resampled otherwise. This is the rule by which the metric scores clips.
 clip at_rate(const clip& c, std::optional<double> fps);
