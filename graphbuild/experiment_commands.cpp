@@ -41,14 +41,7 @@ std::vector<motion::frame_features> experiment_features(const motion::experiment
     return features;
 }
 
-motion::measure_kind measure_from_name(const std::string& name) {
-    if (name == "square") return motion::measure_kind::square;
-    if (name == "abs") return motion::measure_kind::abs;
-    if (name == "sigmoid") return motion::measure_kind::sigmoid;
-    return motion::measure_kind::power;
-}
-
-json report_json(const std::string& name, const motion::fit_result& r) {
+json report_json(const motion::fit_result& r) {
     json weights = json::object();
     for (int t = 0; t < 3; ++t) {
         json term = json::object();
@@ -56,7 +49,7 @@ json report_json(const std::string& name, const motion::fit_result& r) {
         if (!term.empty())
             weights[std::string(motion::term_name(static_cast<motion::term_kind>(t)))] = std::move(term);
     }
-    return {{"measure", name},
+    return {{"measure", motion::measure_name(r.kind)},
             {"metric", json::parse(motion::metric_to_json(r.fitted))["measure"]},
             {"loss", r.loss},
             {"scale", r.scale},
@@ -198,17 +191,18 @@ void add_fit_command(CLI::App& app) {
         const auto features =
             experiment_features(votes, opts->clips, metric_from_option(opts->metric), opts->votes);
         const auto samples = motion::sample_for_fit(features, table, opts->threads);
-        const std::vector<std::string> measures =
-            opts->measure == "all" ? std::vector<std::string>{"square", "abs", "sigmoid", "power"}
-                                   : std::vector<std::string>{opts->measure};
+        const std::vector<motion::measure_kind> measures =
+            opts->measure == "all"
+                ? std::vector(motion::all_measure_kinds.begin(), motion::all_measure_kinds.end())
+                : std::vector{*motion::measure_kind_named(opts->measure)};
         json report{{"votes", opts->votes}, {"pairs", samples.pairs.size()}, {"fits", json::array()}};
         std::optional<motion::fit_result> best;
-        for (const auto& name : measures) {
-            fit.kind = measure_from_name(name);
+        for (const motion::measure_kind kind : measures) {
+            fit.kind = kind;
             const auto r = motion::fit_metric(samples, fit);
-            std::cerr << name << ": loss " << r.loss << ", Spearman " << r.spearman
+            std::cerr << motion::measure_name(kind) << ": loss " << r.loss << ", Spearman " << r.spearman
                       << ", cross-validated loss " << r.cv_loss << " (Spearman " << r.cv_spearman << ")\n";
-            report["fits"].push_back(report_json(name, r));
+            report["fits"].push_back(report_json(r));
             // The best is judged on held-out pairs when there are folds, else on the fit itself.
             const auto judged = [&](const motion::fit_result& x) {
                 return opts->folds >= 2 ? x.cv_loss : x.loss;

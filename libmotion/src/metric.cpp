@@ -75,23 +75,26 @@ measure parse_measure(const json& value, const std::string& path, const std::str
     if (!r.has("kind"))
         r.fail(r.field("kind"), "missing; expected \"square\", \"abs\", \"sigmoid\" or \"power\"");
     const json& kind = r.at("kind");
-    const std::string name = kind.is_string() ? kind.get<std::string>() : kind.dump();
-    measure m;
-    if (name == "square" || name == "abs") {
-        r.allow_only({"kind"});
-        m.kind = name == "square" ? measure_kind::square : measure_kind::abs;
-    } else if (name == "sigmoid") {
-        r.allow_only({"kind", "s", "c"});
-        m.kind = measure_kind::sigmoid;
-        m.s = r.number("s", 0, false);
-        m.c = r.number("c", -std::numeric_limits<double>::infinity(), true);
-    } else if (name == "power") {
-        r.allow_only({"kind", "n"});
-        m.kind = measure_kind::power;
-        m.n = r.number("n", 0, false);
-    } else {
+    const auto named = kind.is_string() ? measure_kind_named(kind.get<std::string>()) : std::nullopt;
+    if (!named)
         r.fail(r.field("kind"),
                "expected \"square\", \"abs\", \"sigmoid\" or \"power\", found " + kind.dump());
+    measure m;
+    m.kind = *named;
+    switch (m.kind) {
+        case measure_kind::square:
+        case measure_kind::abs:
+            r.allow_only({"kind"});
+            break;
+        case measure_kind::sigmoid:
+            r.allow_only({"kind", "s", "c"});
+            m.s = r.number("s", 0, false);
+            m.c = r.number("c", -std::numeric_limits<double>::infinity(), true);
+            break;
+        case measure_kind::power:
+            r.allow_only({"kind", "n"});
+            m.n = r.number("n", 0, false);
+            break;
     }
     return m;
 }
@@ -116,20 +119,27 @@ metric_term parse_term(const json& value, const std::string& path, const std::st
 }
 
 json measure_to_json(const measure& m) {
-    switch (m.kind) {
-        case measure_kind::square:
-            return {{"kind", "square"}};
-        case measure_kind::abs:
-            return {{"kind", "abs"}};
-        case measure_kind::sigmoid:
-            return {{"kind", "sigmoid"}, {"s", m.s}, {"c", m.c}};
-        case measure_kind::power:
-            return {{"kind", "power"}, {"n", m.n}};
+    json j{{"kind", measure_name(m.kind)}};
+    if (m.kind == measure_kind::sigmoid) {
+        j["s"] = m.s;
+        j["c"] = m.c;
     }
-    return {};
+    if (m.kind == measure_kind::power) j["n"] = m.n;
+    return j;
 }
 
 }  // namespace
+
+std::string_view measure_name(measure_kind kind) {
+    static constexpr std::array<std::string_view, 4> names{"square", "abs", "sigmoid", "power"};
+    return names[static_cast<std::size_t>(kind)];
+}
+
+std::optional<measure_kind> measure_kind_named(std::string_view name) {
+    for (const measure_kind kind : all_measure_kinds)
+        if (measure_name(kind) == name) return kind;
+    return std::nullopt;
+}
 
 double measure::operator()(double x) const {
     switch (kind) {

@@ -1,6 +1,7 @@
 #pragma once
 // The perceptual frame metric's parameters: the metric.json config (docs/metric.md).
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <motion/skeleton.hpp>
@@ -12,6 +13,13 @@
 namespace motion {
 
 enum class measure_kind { square, abs, sigmoid, power };
+inline constexpr std::array<measure_kind, 4> all_measure_kinds{measure_kind::square, measure_kind::abs,
+                                                               measure_kind::sigmoid, measure_kind::power};
+
+/// A kind's name in metric.json: "square", "abs", "sigmoid" or "power".
+std::string_view measure_name(measure_kind kind);
+/// The kind of that name, or nothing.
+std::optional<measure_kind> measure_kind_named(std::string_view name);
 
 /// The measurement function F applied to each joint's difference (radians, or length units).
 struct measure {
