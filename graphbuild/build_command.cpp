@@ -1,19 +1,19 @@
 #include <sys/resource.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <motion/files.hpp>
 #include <motion/bvh.hpp>
+#include <motion/files.hpp>
+#include <motion/graph_builder.hpp>
+#include <motion/graph_io.hpp>
 #include <motion/input_error.hpp>
-#include <motion/parallel.hpp>
 #include <motion/scoring.hpp>
-#include <motion/transitions.hpp>
+#include <motion/settings_error.hpp>
+#include <sstream>
 
 #include "commands.hpp"
-#include "graph_json.hpp"
 #include "heatmap.hpp"
 #include "options.hpp"
 #include "progress.hpp"
@@ -40,27 +40,15 @@ std::vector<std::filesystem::path> expand_inputs(const std::vector<std::string>&
     return files;
 }
 
-/// Checks that every clip has the first one's skeleton: a graph plays them on one character.
-void check_one_skeleton(const std::vector<motion::clip>& clips) {
-    const auto& first = clips.front().skeleton;
-    for (const auto& c : clips) {
-        bool same = c.skeleton.size() == first.size();
-        for (int k = 0; same && k < first.size(); ++k)
-            same = c.skeleton.points[k].name == first.points[k].name &&
-                   c.skeleton.points[k].parent == first.points[k].parent;
-        if (!same)
-            throw motion::input_error(c.source, "its skeleton differs from " + clips.front().source +
-                                                    "'s; a motion graph needs clips of one skeleton");
-    }
-}
-
-void write_heatmaps(const std::filesystem::path& folder, const std::vector<motion::frame_features>& features,
-                    const motion::transition_search_result& search, const motion_graph& graph, int threads) {
+void write_heatmaps(const std::filesystem::path& folder, const std::vector<motion::clip>& clips,
+                    const motion::metric& metric, const motion::graph_build_result& built, int threads) {
     std::filesystem::create_directories(folder);
+    std::vector<motion::frame_features> features;
+    for (const auto& c : clips) features.push_back(motion::make_features(c, metric));
     std::map<std::pair<int, int>, heatmap_marks> marks;
-    for (const auto& c : search.candidates)
+    for (const auto& c : built.candidates)
         marks[{c.from_clip, c.to_clip}].minima.emplace_back(c.from_frame, c.to_frame);
-    for (const auto& t : graph.transitions)
+    for (const auto& t : built.graph.transitions)
         marks[{t.candidate.from_clip, t.candidate.to_clip}].transitions.emplace_back(t.candidate.from_frame,
                                                                                      t.candidate.to_frame);
     for (std::size_t a = 0; a < features.size(); ++a)
@@ -74,121 +62,153 @@ void write_heatmaps(const std::filesystem::path& folder, const std::vector<motio
         }
 }
 
+/// The clips the graph lost, by name, or nothing.
+std::string lost_clips(const motion::graph_build_report& report) {
+    std::string lost;
+    for (const auto& c : report.clips)
+        if (!c.kept()) lost += (lost.empty() ? "" : ", ") + c.name;
+    return lost;
+}
+
+void print_summary(const motion::graph_build_report& r) {
+    const auto& p = r.pruning;
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    std::fprintf(
+        stderr,
+        "%zu clips; %.3g frame pairs scored; %llu local minima, %llu under their pair's threshold (largest "
+        "%.4g), %llu after spacing, %d bridges; %d transitions kept in %d of %d strongly connected "
+        "components; coverage: %d of %zu clips (%.1f %%), %lld of %lld frames (%.1f %%); %.1f s, peak "
+        "memory %.0f MiB\n",
+        r.clips.size(), static_cast<double>(r.pairs_scored), static_cast<unsigned long long>(r.minima_found),
+        static_cast<unsigned long long>(r.candidates), r.largest_threshold,
+        static_cast<unsigned long long>(r.spaced), r.bridges, p.transitions_kept, p.components_kept,
+        p.components, r.clips_kept(), r.clips.size(), r.clip_coverage_percent(),
+        static_cast<long long>(p.frames_kept), static_cast<long long>(p.frames_kept + p.frames_lost),
+        r.frame_coverage_percent(), r.seconds, static_cast<double>(usage.ru_maxrss) / 1024);
+}
+
 }  // namespace
 
 void add_build_command(CLI::App& app) {
     struct options {
         std::vector<std::string> inputs;
         std::string metric, out, dot, heatmaps;
-        std::optional<double> threshold, percentile;
-        double blend_seconds = 0.3;
-        int radius = 1;
-        int slope_limit = 2;
-        std::optional<int> cap;
-        int threads = 0;
+        std::optional<double> threshold, percentile, relative;
+        motion::graph_build_settings settings;
+        bool no_bridges = false;
         bool quiet = false;
     };
     auto opts = std::make_shared<options>();
+    const motion::graph_build_settings defaults;
+    auto& s = opts->settings;
     auto* cmd = app.add_subcommand("build", "Build a motion graph from BVH clips and write it as JSON");
+    const auto with_default = [](const std::string& text, double value) {
+        std::ostringstream out;
+        out << text << " (default " << value << ")";
+        return out.str();
+    };
     cmd->add_option("clips", opts->inputs, "BVH files, or folders searched for .bvh files")->required();
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
+    auto* relative = cmd->add_option(
+        "--relative", opts->relative,
+        with_default(
+            "Transitions score below K times the larger self score of their two clips: the default rule",
+            defaults.relative_threshold));
     auto* threshold =
-        cmd->add_option("--threshold", opts->threshold, "Transitions score below this (absolute)");
-    cmd->add_option("--percentile", opts->percentile,
-                    "Transitions score below this percentile of all scores (default 1)")
-        ->check(CLI::Range(0.0, 100.0))
-        ->excludes(threshold);
-    cmd->add_option("--blend-seconds", opts->blend_seconds, "Length of a transition's blend (default 0.3)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--radius", opts->radius,
-                    "A transition is the least score within this many frames (default 1)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--slope-limit", opts->slope_limit,
-                    "Blending curves take at most this many frames of one clip alone (default 2)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--cap", opts->cap, "Keep at most this many transitions per clip pair, the best")
-        ->check(CLI::PositiveNumber);
+        cmd->add_option("--threshold", opts->threshold, "Transitions score below this (absolute)")
+            ->excludes(relative);
+    cmd->add_option("--percentile", opts->percentile, "Transitions score below this percentile of all scores")
+        ->excludes(threshold)
+        ->excludes(relative);
+    cmd->add_option("--radius", s.radius,
+                    with_default("A transition is the least score within this many frames", defaults.radius));
+    cmd->add_option("--blend-seconds", s.blend_seconds,
+                    with_default("Length of a transition's blend", defaults.blend_seconds));
+    cmd->add_option("--slope-limit", s.slope_limit,
+                    with_default("Blending curves take at most this many frames of one clip alone",
+                                 defaults.slope_limit));
+    cmd->add_option("--cap", s.cap_per_pair, "Keep at most this many transitions per clip pair, the best");
+    cmd->add_option("--spacing", s.node_spacing_seconds,
+                    with_default("Seconds between the nodes of one clip at least; 0: no spacing",
+                                 defaults.node_spacing_seconds));
+    cmd->add_flag("--no-bridges", opts->no_bridges, "Do not join islands of motion with bridge transitions");
+    cmd->add_option("--bridge-blend-seconds", s.bridge_blend_seconds,
+                    with_default("Longest blend of a bridge", defaults.bridge_blend_seconds));
+    cmd->add_option(
+        "--bridge-limit", s.bridge_limit,
+        with_default("A bridge scores at most this many times its pair's threshold", defaults.bridge_limit));
+    cmd->add_option("--bridges-per-island", s.bridges_per_island,
+                    with_default("Bridges each way between an island of motion and the rest",
+                                 defaults.bridges_per_island));
+    cmd->add_option("--islands", s.island_seconds,
+                    "Also keep every strongly connected component with at least this many seconds of clips");
+    cmd->add_option("--min-coverage", s.min_coverage,
+                    "Fail unless the graph keeps at least this percent of the clips and of the frames");
     cmd->add_option("--out", opts->out, "Write the graph JSON here (default: standard output)");
     cmd->add_option("--dot", opts->dot, "Write the graph for Graphviz here");
     cmd->add_option("--heatmaps", opts->heatmaps, "Write a heatmap PNG per clip pair into this folder");
-    cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
-        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", s.threads, "Worker threads (default: all cores)");
     cmd->add_flag("--quiet", opts->quiet, "No progress or summary on standard error");
     cmd->callback([opts] {
-        const auto start = std::chrono::steady_clock::now();
-        graph_document doc;
-        doc.metric = metric_from_option(opts->metric);
+        auto& settings = opts->settings;
+        if (opts->threshold) {
+            settings.rule = motion::threshold_rule::absolute;
+            settings.threshold = *opts->threshold;
+        } else if (opts->percentile) {
+            settings.rule = motion::threshold_rule::percentile;
+            settings.percentile = *opts->percentile;
+        } else if (opts->relative) {
+            settings.relative_threshold = *opts->relative;
+        }
+        settings.bridges = !opts->no_bridges;
+        try {
+            settings.validate();
+        } catch (const motion::settings_error& e) {
+            static const std::map<std::string, std::string> option_of{
+                {"relative_threshold", "--relative"},
+                {"cap_per_pair", "--cap"},
+                {"node_spacing_seconds", "--spacing"},
+                {"island_seconds", "--islands"},
+                {"bridges_per_island", "--bridges-per-island"}};
+            std::string option = "--" + e.field();
+            std::replace(option.begin(), option.end(), '_', '-');
+            if (option_of.contains(e.field())) option = option_of.at(e.field());
+            throw motion::input_error(option, e.message());
+        }
+
+        const motion::metric metric = metric_from_option(opts->metric);
         std::vector<motion::clip> clips;
         for (const auto& path : expand_inputs(opts->inputs)) {
             clips.push_back(motion::load_bvh(path));
             clips.back().source = path.string();
         }
-        check_one_skeleton(clips);
-        std::vector<motion::frame_features> features;
-        for (const auto& c : clips) {
-            features.push_back(motion::make_features(c, doc.metric));
-            motion::check_comparable(features.front(), features.back());
-            doc.clips.push_back({c.name, c.source, features.back().frames, features.back().frame_time});
-        }
-
-        const double rate = 1.0 / features.front().frame_time;
-        const int half = static_cast<int>(std::floor(opts->blend_seconds * rate / 2 + 1e-9));
-        motion::transition_search_options search_options{.threshold = opts->threshold,
-                                                         .percentile = opts->percentile.value_or(1.0),
-                                                         .radius = opts->radius,
-                                                         .blend_half = half,
-                                                         .cap_per_pair = opts->cap,
-                                                         .threads = opts->threads};
         progress_reporter progress("scoring", opts->quiet);
-        const auto search = motion::find_transition_candidates(
-            features, search_options,
-            [&](std::uint64_t done, std::uint64_t total) { progress.update(done, total); });
+        motion::graph_build_result built;
+        try {
+            built = motion::build_motion_graph(
+                clips, metric, settings,
+                [&](std::uint64_t done, std::uint64_t total) { progress.update(done, total); });
+        } catch (const motion::build_error& e) {
+            progress.finish();
+            if (!opts->quiet) print_summary(e.report());
+            throw;
+        }
         progress.finish();
-        const double scoring_seconds =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-        std::vector<graph_transition> transitions(search.candidates.size());
-        motion::parallel_for(transitions.size(), opts->threads, [&](std::size_t n) {
-            const auto& c = search.candidates[n];
-            transitions[n] =
-                describe_transition(features[c.from_clip], features[c.to_clip], c, half, opts->slope_limit);
-        });
-        std::vector<int> frames;
-        for (const auto& f : features) frames.push_back(f.frames);
-        doc.graph = make_motion_graph(frames, std::move(transitions));
-        doc.pruning = prune_to_largest_component(doc.graph);
-        doc.settings = {
-            search.threshold,   opts->threshold ? std::nullopt : std::optional(search_options.percentile),
-            opts->radius,       opts->slope_limit,
-            opts->cap,          search.pairs_scored,
-            search.minima_found};
+        const motion::graph_file file{built.graph, settings, built.report};
 
         if (opts->out.empty())
-            write_json(doc, std::cout);
+            motion::write_graph_json(file, std::cout);
         else
-            motion::write_file_atomically(opts->out, [&](std::ostream& out) { write_json(doc, out); });
+            motion::save_graph_json(file, opts->out);
         if (!opts->dot.empty())
-            motion::write_file_atomically(opts->dot, [&](std::ostream& out) { write_dot(doc, out); });
-        if (!opts->heatmaps.empty())
-            write_heatmaps(opts->heatmaps, features, search, doc.graph, opts->threads);
+            motion::write_file_atomically(
+                opts->dot, [&](std::ostream& out) { motion::write_graph_dot(file.graph, out); });
+        if (!opts->heatmaps.empty()) write_heatmaps(opts->heatmaps, clips, metric, built, settings.threads);
         if (!opts->quiet) {
-            const auto& p = doc.pruning;
-            rusage usage{};
-            getrusage(RUSAGE_SELF, &usage);
-            std::fprintf(stderr,
-                         "%zu clips; %.3g frame pairs scored in %.1f s (%.3g pairs/s); %llu local minima, "
-                         "threshold %.4g; "
-                         "%zu transitions, %d kept in the largest of %d strongly connected components (%lld "
-                         "of %lld frames "
-                         "kept); %.1f s in all, peak memory %.0f MiB\n",
-                         clips.size(), static_cast<double>(search.pairs_scored), scoring_seconds,
-                         static_cast<double>(search.pairs_scored) / scoring_seconds,
-                         static_cast<unsigned long long>(search.minima_found), search.threshold,
-                         search.candidates.size(), p.transitions_kept, p.components,
-                         static_cast<long long>(p.frames_kept),
-                         static_cast<long long>(p.frames_kept + p.frames_lost),
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                         static_cast<double>(usage.ru_maxrss) / 1024);
+            print_summary(file.report);
+            if (const std::string lost = lost_clips(file.report); !lost.empty())
+                std::fprintf(stderr, "graphbuild: warning: clips lost from the graph: %s\n", lost.c_str());
         }
     });
 }

@@ -1,6 +1,7 @@
 // graphbuild: motion graphs from BVH clips with a perceptual metric. See docs/cli.md.
 
 #include <iostream>
+#include <motion/graph_builder.hpp>
 #include <motion/input_error.hpp>
 
 #include "commands.hpp"
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
     graphbuild::add_matrix_command(app);
     graphbuild::add_build_command(app);
     graphbuild::add_synth_command(app);
+    graphbuild::add_inspect_command(app);
     graphbuild::add_period_command(app);
     graphbuild::add_compare_command(app);
     graphbuild::add_distances_command(app);
@@ -25,6 +27,9 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     } catch (const motion::input_error& e) {
+        std::cerr << "graphbuild: error: " << e.what() << "\n";
+        return 1;
+    } catch (const motion::build_error& e) {
         std::cerr << "graphbuild: error: " << e.what() << "\n";
         return 1;
     } catch (const std::exception& e) {

@@ -1,8 +1,9 @@
 #include <cmath>
 #include <motion/bvh.hpp>
+#include <motion/graph_io.hpp>
+#include <motion/synthesis.hpp>
 
 #include "commands.hpp"
-#include "synthesis.hpp"
 
 namespace graphbuild {
 
@@ -20,10 +21,10 @@ void add_synth_command(CLI::App& app) {
     cmd->add_option("--seed", opts->seed, "Random seed; the same seed gives the same walk (default 1)");
     cmd->add_option("--out", opts->out, "BVH file to write")->required();
     cmd->callback([opts] {
-        const graph_document doc = load_graph_json(opts->graph);
-        const auto clips = load_graph_clips(doc, opts->graph);
+        const motion::motion_graph graph = motion::load_graph_json(opts->graph).graph;
+        const auto clips = motion::load_graph_clips(graph, opts->graph);
         const int frames = static_cast<int>(std::ceil(opts->seconds / clips.front().frame_time - 1e-9));
-        motion::save_bvh(synthesize_walk(doc, clips, frames, opts->seed), opts->out);
+        motion::save_bvh(motion::synthesize_walk(graph, clips, frames, opts->seed), opts->out);
     });
 }
 

@@ -6,16 +6,21 @@ add_library(motion
   src/clip_distance.cpp
   src/features.cpp
   src/fitting.cpp
+  src/graph_builder.cpp
+  src/graph_io.cpp
+  src/graph_summary.cpp
   src/input_error.cpp
   src/kinematics.cpp
   src/metric.cpp
   src/minima.cpp
+  src/motion_graph.cpp
   src/parallel.cpp
   src/perceptual.cpp
   src/period.cpp
   src/resample.cpp
   src/scoring.cpp
   src/skeleton.cpp
+  src/synthesis.cpp
   src/timewarp.cpp
   src/transitions.cpp
 )
@@ -30,8 +35,10 @@ if(MOTION_NATIVE)
   # whoever links the library must be built the same way.
   target_compile_options(motion PUBLIC -march=native)
 endif()
+# Boost.Graph is header-only for what the library uses (strongly connected components) and stays
+# out of the public headers, so users of the installed package need no Boost.
 target_link_libraries(motion PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads
-                      $<BUILD_INTERFACE:motion_warnings>)
+                      $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:motion_warnings>)
 set_target_properties(motion PROPERTIES EXPORT_NAME motion POSITION_INDEPENDENT_CODE ON)
 
 install(TARGETS motion EXPORT motionTargets

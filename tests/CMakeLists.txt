@@ -20,7 +20,7 @@ add_executable(unit_tests
   graph_test.cpp
   walkgen_test.cpp
 )
-target_link_libraries(unit_tests PRIVATE test_main motion::motion graphbuild_core walkgen motion_warnings)
+target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen nlohmann_json::nlohmann_json motion_warnings)
 target_compile_definitions(unit_tests PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}"
                            MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
 

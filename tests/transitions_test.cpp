@@ -1,6 +1,7 @@
 // Transition candidates, blends and the placed poses they are made of.
 
 #include <catch2/catch.hpp>
+#include <limits>
 #include <motion/blend.hpp>
 #include <motion/bvh.hpp>
 #include <motion/kinematics.hpp>
@@ -25,11 +26,11 @@ TEST_CASE("two copies of one real clip have transitions between equal frames at 
     auto copy = walk("004");
     copy.name = "copy";
     const auto b = motion::make_features(copy, m);
-    const auto result = motion::find_transition_candidates({a, b}, {.threshold = std::nullopt,
-                                                                    .percentile = 2,
-                                                                    .radius = 1,
-                                                                    .blend_half = 4,
-                                                                    .cap_per_pair = std::nullopt});
+    const std::vector<motion::frame_features> both{a, b};
+    motion::transition_search_options options;
+    options.rule = motion::threshold_rule::percentile;
+    options.percentile = 2;
+    const auto result = motion::find_transition_candidates(both, options);
     // Between the copies the diagonal is a valley of zeros up to rounding: its minima are
     // transitions at cost ~0, and nothing else comes near 0 (other steps of the gait cycle do
     // make transitions, at a real cost).
@@ -54,6 +55,7 @@ TEST_CASE("candidates fit their blends, lie under the threshold, keep the cap an
     std::vector<motion::frame_features> clips;
     for (const auto* name : {"004", "005", "006"}) clips.push_back(motion::make_features(walk(name), m));
     motion::transition_search_options options;
+    options.rule = motion::threshold_rule::percentile;
     options.percentile = 3;
     options.radius = 2;
     options.blend_half = 5;
@@ -61,7 +63,7 @@ TEST_CASE("candidates fit their blends, lie under the threshold, keep the cap an
     const auto one = motion::find_transition_candidates(clips, options);
     REQUIRE(!one.candidates.empty());
     for (const auto& c : one.candidates) {
-        CHECK(c.score < one.threshold);
+        CHECK(c.score < one.largest_threshold);
         CHECK(c.from_frame - 5 >= 0);
         CHECK(c.from_frame + 5 < clips[c.from_clip].frames);
         CHECK(c.to_frame - 5 >= 0);
@@ -75,7 +77,8 @@ TEST_CASE("candidates fit their blends, lie under the threshold, keep the cap an
         CHECK(two.candidates[n].to_frame == one.candidates[n].to_frame);
         CHECK(two.candidates[n].score == one.candidates[n].score);
     }
-    CHECK(two.threshold == one.threshold);
+    CHECK(two.largest_threshold == one.largest_threshold);
+    CHECK(two.self_scores == one.self_scores);
 
     // The threshold is the percentile of all scores, to the histogram's resolution.
     std::vector<float> all;
@@ -85,7 +88,7 @@ TEST_CASE("candidates fit their blends, lie under the threshold, keep the cap an
             all.insert(all.end(), s.data(), s.data() + s.size());
         }
     std::sort(all.begin(), all.end());
-    CHECK(one.threshold == Approx(all[all.size() * 3 / 100]).epsilon(0.015));
+    CHECK(one.largest_threshold == Approx(all[all.size() * 3 / 100]).epsilon(0.015));
 
     options.cap_per_pair = 2;
     const auto capped = motion::find_transition_candidates(clips, options);
@@ -94,8 +97,60 @@ TEST_CASE("candidates fit their blends, lie under the threshold, keep the cap an
     for (const auto& [pair, count] : per_pair) CHECK(count <= 2);
 
     options.cap_per_pair.reset();
+    options.rule = motion::threshold_rule::absolute;
     options.threshold = 0.5;
     for (const auto& c : motion::find_transition_candidates(clips, options).candidates) CHECK(c.score < 0.5);
+}
+
+TEST_CASE("the relative rule thresholds each pair by its clips' self scores", "[transitions][data]") {
+    const auto m = motion::default_metric();
+    std::vector<motion::frame_features> clips;
+    for (const auto* name : {"walk_normal_004", "run_normal_003"})
+        clips.push_back(motion::make_features(
+            motion::load_bvh(
+                test_data::file(std::string("locomotion/bandai_namco_2_normal/dataset-2_") + name + ".bvh")),
+            m));
+    motion::transition_search_options options;
+    options.relative_threshold = 0.8;
+    options.spares_per_pair = 3;
+    const auto found = motion::find_transition_candidates(clips, options);
+    REQUIRE(found.self_scores.size() == 2);
+
+    // The self score is the median over frames of the least score 0.5 to 2.5 s away, and at
+    // least 1 % of the median of all the clip's scores (to the histogram's resolution), computed
+    // here from the whole matrix.
+    for (int c = 0; c < 2; ++c) {
+        const Eigen::MatrixXf self = motion::score_matrix(clips[c], clips[c]);
+        std::vector<float> all(self.data(), self.data() + self.size());
+        std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
+        const double floor = 0.01 * all[all.size() / 2];
+        std::vector<float> band_minima;
+        for (int i = 0; i < self.rows(); ++i) {
+            float least = std::numeric_limits<float>::infinity();
+            for (int j = 0; j < self.cols(); ++j)
+                if (std::abs(i - j) >= 15 && std::abs(i - j) <= 75) least = std::min(least, self(i, j));
+            if (std::isfinite(least)) band_minima.push_back(least);
+        }
+        std::nth_element(band_minima.begin(), band_minima.begin() + band_minima.size() / 2,
+                         band_minima.end());
+        const double band = band_minima[band_minima.size() / 2];
+        if (band > 1.02 * floor)
+            CHECK(found.self_scores[c] == Approx(band));
+        else
+            CHECK(found.self_scores[c] == Approx(std::max(band, floor)).epsilon(0.012));
+    }
+    // A run varies more from one cycle to the next than a walk: its pairs get higher thresholds.
+    CHECK(found.self_scores[1] > 5 * found.self_scores[0]);
+    for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+            CHECK(found.threshold(a, b) ==
+                  Approx(0.8 * std::max(found.self_scores[a], found.self_scores[b])));
+    for (const auto& c : found.candidates) CHECK(c.score < found.threshold(c.from_clip, c.to_clip));
+    // No walk-run pair comes under the threshold; the spares still hold its best minima.
+    for (const auto& c : found.candidates) CHECK(c.from_clip == c.to_clip);
+    int walk_to_run = 0;
+    for (const auto& s : found.spares) walk_to_run += s.from_clip == 0 && s.to_clip == 1;
+    CHECK(walk_to_run >= 3);
 }
 
 TEST_CASE("the blend weight eases from A into B", "[blend]") {

@@ -1,6 +1,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <motion/input_error.hpp>
 #include <motion/minima.hpp>
 #include <motion/scoring.hpp>
 #include <motion/transitions.hpp>
@@ -47,7 +50,8 @@ class score_histogram {
     std::array<std::uint64_t, bins> counts_{};
 };
 
-/// Whether (i, j) can be a transition from clip a (na frames) to clip b (nb frames).
+/// Whether (i, j) can be a transition from clip a (na frames) to clip b (nb frames) with blend
+/// windows of 2 half + 1 frames.
 bool fits(int i, int j, int na, int nb, bool same_clip, int half) {
     if (same_clip && std::abs(i - j) < 2 * half + 1) return false;
     return i - half >= 0 && i + half < na && j - half >= 0 && j + half + 1 < nb;
@@ -58,72 +62,230 @@ bool by_frames(const transition_candidate& x, const transition_candidate& y) {
     return std::tie(x.from_frame, x.to_frame) < std::tie(y.from_frame, y.to_frame);
 }
 
+/// Best first, ties by frames: a total order, so the best n do not depend on arrival order.
+bool by_score(const transition_candidate& x, const transition_candidate& y) {
+    return std::tie(x.score, x.from_frame, x.to_frame) < std::tie(y.score, y.from_frame, y.to_frame);
+}
+
+/// Keeps the best `count` of `list` (all when fewer), in by_score order once trimmed.
+void keep_best(std::vector<transition_candidate>& list, std::size_t count) {
+    if (list.size() <= count) return;
+    std::nth_element(list.begin(), list.begin() + static_cast<std::ptrdiff_t>(count), list.end(), by_score);
+    list.resize(count);
+}
+
+/// The self score's band of time shifts, in seconds: about one to two gait cycles of a walk or run.
+constexpr double self_band_seconds[2] = {0.5, 2.5};
+/// The least self score, as a part of the median score between a clip's own frames: real capture
+/// measures 0.0075 to 0.08 of it, a procedural loop 0.
+constexpr double loop_floor = 0.01;
+
+/// The best `budget` candidates of those added, in any order until finished.
+class best_list {
+  public:
+    explicit best_list(std::size_t budget) : budget_(budget) {}
+    void add(const std::vector<transition_candidate>& more) {
+        list_.insert(list_.end(), more.begin(), more.end());
+        if (list_.size() > 4 * budget_) keep_best(list_, budget_);
+    }
+    std::vector<transition_candidate> finish() {
+        keep_best(list_, budget_);
+        return std::move(list_);
+    }
+
+  private:
+    std::size_t budget_;
+    std::vector<transition_candidate> list_;
+};
+
+/// What scoring one clip pair found.
+struct pair_search {
+    std::vector<transition_candidate> candidates;  ///< under the threshold when it was known
+    std::vector<transition_candidate> spares;      ///< sorted by frames, no duplicates
+    std::vector<float> band_minimum;  ///< a clip with itself: per frame, the least score in the band
+    double median_score = 0;          ///< a clip with itself: the median of all its scores
+    std::uint64_t minima = 0;
+};
+
+struct pair_search_context {
+    const transition_search_options& options;
+    const progress_callback& progress;
+    std::uint64_t total = 0;
+    std::uint64_t done = 0;
+    score_histogram histogram;
+};
+
+/// Scores clip a against clip b and collects their minima: those below `threshold` (all when it
+/// is absent), the best spares, and for a clip with itself the band minima of its self score.
+pair_search search_pair(std::span<const frame_features> clips, int ca, int cb,
+                        std::optional<double> threshold, pair_search_context& context, std::mutex& merging) {
+    const auto& options = context.options;
+    const frame_features& a = clips[ca];
+    const frame_features& b = clips[cb];
+    const bool same = ca == cb;
+    const int band_low = static_cast<int>(std::lround(self_band_seconds[0] / a.frame_time));
+    const int band_high = static_cast<int>(std::lround(self_band_seconds[1] / a.frame_time));
+    const bool want_histogram = options.rule == threshold_rule::percentile;
+    const auto spare_budget = static_cast<std::size_t>(options.spares_per_pair);
+    // Spares: the pair's best overall, its best arriving near the target's start and its best
+    // leaving near the source's end, where a bridge makes the most of both clips.
+    const int spare_half = options.spare_blend_half;
+    const int reach = std::max(options.spare_end_frames, 1);
+    const auto arrives_first = [&](int j) { return j + spare_half + 1 < 2 * spare_half + 1 + reach; };
+    const auto leaves_last = [&](int i) { return i - spare_half > a.frames - 1 - 2 * spare_half - reach; };
+    best_list best_spares(spare_budget), first_spares(spare_budget), last_spares(spare_budget);
+
+    pair_search found;
+    // Per clip, only while it is scored against itself: 40 KiB.
+    std::unique_ptr<score_histogram> self_histogram;
+    if (same) {
+        found.band_minimum.assign(a.frames, std::numeric_limits<float>::infinity());
+        self_histogram = std::make_unique<score_histogram>();
+    }
+    scoring_options scoring{.threads = options.threads, .halo = options.radius, .concurrent_visits = true};
+    score_tiles(a, b, scoring, [&](const score_tile& tile) {
+        std::vector<transition_candidate> kept, spares, first, last;
+        std::uint64_t minima = 0;
+        for (const auto& m : local_minima(tile, options.radius)) {
+            const bool blend_fits = fits(m.i, m.j, a.frames, b.frames, same, options.blend_half);
+            if (blend_fits) {
+                ++minima;
+                if (!threshold || m.score < *threshold) kept.push_back({ca, m.i, cb, m.j, m.score});
+            }
+            if (spare_budget > 0 && blend_fits) {
+                const transition_candidate spare{ca, m.i, cb, m.j, m.score};
+                spares.push_back(spare);
+                if (arrives_first(m.j)) first.push_back(spare);
+                if (leaves_last(m.i)) last.push_back(spare);
+            }
+        }
+        score_histogram local, own;
+        std::vector<float> band;
+        const int rows = tile.core_row_end - tile.core_row_begin;
+        if (same) band.assign(rows, std::numeric_limits<float>::infinity());
+        for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
+            for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) {
+                const float score = tile.at(i, j);
+                if (want_histogram) local.add(score);
+                if (same) own.add(score);
+                const int shift = std::abs(i - j);
+                if (same && shift >= band_low && shift <= band_high)
+                    band[i - tile.core_row_begin] = std::min(band[i - tile.core_row_begin], score);
+            }
+        const std::lock_guard lock(merging);
+        found.candidates.insert(found.candidates.end(), kept.begin(), kept.end());
+        best_spares.add(spares);
+        first_spares.add(first);
+        last_spares.add(last);
+        found.minima += minima;
+        if (want_histogram) context.histogram.merge(local);
+        if (same) self_histogram->merge(own);
+        for (int r = 0; r < static_cast<int>(band.size()); ++r)
+            found.band_minimum[tile.core_row_begin + r] =
+                std::min(found.band_minimum[tile.core_row_begin + r], band[r]);
+        context.done += static_cast<std::uint64_t>(rows) * (tile.core_col_end - tile.core_col_begin);
+        if (context.progress) context.progress(context.done, context.total);
+    });
+    if (same) found.median_score = self_histogram->percentile(50);
+    for (auto* list : {&best_spares, &first_spares, &last_spares}) {
+        const auto best = list->finish();
+        found.spares.insert(found.spares.end(), best.begin(), best.end());
+    }
+    // Tiles arrive in any order: sort, so the result does not depend on the threads.
+    std::sort(found.candidates.begin(), found.candidates.end(), by_frames);
+    std::sort(found.spares.begin(), found.spares.end(), by_frames);
+    found.spares.erase(
+        std::unique(found.spares.begin(), found.spares.end(),
+                    [](const auto& x, const auto& y) { return !by_frames(x, y) && !by_frames(y, x); }),
+        found.spares.end());
+    return found;
+}
+
+/// The median of the finite band minima: the clip's self score, NaN when it has none.
+template <class Value>
+double median_of_finite(const std::vector<Value>& values) {
+    std::vector<Value> finite;
+    for (const Value v : values)
+        if (std::isfinite(v)) finite.push_back(v);
+    if (finite.empty()) return std::numeric_limits<double>::quiet_NaN();
+    const auto middle = finite.begin() + static_cast<std::ptrdiff_t>(finite.size() / 2);
+    std::nth_element(finite.begin(), middle, finite.end());
+    return *middle;
+}
+
 }  // namespace
 
-transition_search_result find_transition_candidates(const std::vector<frame_features>& clips,
+transition_search_result find_transition_candidates(std::span<const frame_features> clips,
                                                     const transition_search_options& options,
                                                     const progress_callback& progress) {
+    const int count = static_cast<int>(clips.size());
     transition_search_result result;
-    std::uint64_t total = 0;
+    pair_search_context context{options, progress, 0, 0, {}};
     for (const auto& a : clips)
-        for (const auto& b : clips) total += static_cast<std::uint64_t>(a.frames) * b.frames;
-
-    const bool absolute = options.threshold.has_value();
-    std::vector<transition_candidate> minima;
-    score_histogram histogram;
+        for (const auto& b : clips) context.total += static_cast<std::uint64_t>(a.frames) * b.frames;
     std::mutex merging;
-    std::uint64_t done = 0;
-    for (int ca = 0; ca < static_cast<int>(clips.size()); ++ca)
-        for (int cb = 0; cb < static_cast<int>(clips.size()); ++cb) {
-            const frame_features& a = clips[ca];
-            const frame_features& b = clips[cb];
-            std::vector<transition_candidate> pair_minima;
-            scoring_options scoring{
-                .threads = options.threads, .halo = options.radius, .concurrent_visits = true};
-            score_tiles(a, b, scoring, [&](const score_tile& tile) {
-                std::vector<transition_candidate> found;
-                for (const auto& m : local_minima(tile, options.radius))
-                    if (fits(m.i, m.j, a.frames, b.frames, ca == cb, options.blend_half) &&
-                        (!absolute || m.score < *options.threshold))
-                        found.push_back({ca, m.i, cb, m.j, m.score});
-                score_histogram local;
-                if (!absolute)
-                    for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
-                        for (int j = tile.core_col_begin; j < tile.core_col_end; ++j)
-                            local.add(tile.at(i, j));
-                const std::lock_guard lock(merging);
-                pair_minima.insert(pair_minima.end(), found.begin(), found.end());
-                if (!absolute) histogram.merge(local);
-                done += static_cast<std::uint64_t>(tile.core_row_end - tile.core_row_begin) *
-                        (tile.core_col_end - tile.core_col_begin);
-                if (progress) progress(done, total);
-            });
-            // Tiles arrive in any order: sort, so the result does not depend on the threads.
-            std::sort(pair_minima.begin(), pair_minima.end(), by_frames);
-            minima.insert(minima.end(), pair_minima.begin(), pair_minima.end());
-        }
-    result.pairs_scored = total;
-    result.minima_found = minima.size();
-    result.threshold = absolute ? *options.threshold : histogram.percentile(options.percentile);
+    std::vector<pair_search> pairs(static_cast<std::size_t>(count) * count);
+    const auto pair_index = [&](int ca, int cb) { return static_cast<std::size_t>(ca) * count + cb; };
+    const std::optional<double> absolute =
+        options.rule == threshold_rule::absolute ? std::optional(options.threshold) : std::nullopt;
 
-    // Keep those under the threshold, then the best `cap` of each clip pair.
-    auto pair_begin = minima.begin();
-    while (pair_begin != minima.end()) {
-        auto pair_end = std::find_if(pair_begin, minima.end(), [&](const auto& m) {
-            return m.from_clip != pair_begin->from_clip || m.to_clip != pair_begin->to_clip;
-        });
-        std::vector<transition_candidate> kept;
-        for (auto m = pair_begin; m != pair_end; ++m)
-            if (m->score < result.threshold) kept.push_back(*m);
-        if (options.cap_per_pair && static_cast<int>(kept.size()) > *options.cap_per_pair) {
-            std::stable_sort(kept.begin(), kept.end(),
-                             [](const auto& x, const auto& y) { return x.score < y.score; });
-            kept.resize(*options.cap_per_pair);
-            std::sort(kept.begin(), kept.end(), by_frames);
-        }
-        result.candidates.insert(result.candidates.end(), kept.begin(), kept.end());
-        pair_begin = pair_end;
+    // Each clip against itself first: the relative rule needs every clip's self score before it
+    // can threshold a pair of two clips.
+    result.self_scores.resize(count);
+    for (int c = 0; c < count; ++c) {
+        pairs[pair_index(c, c)] = search_pair(clips, c, c, absolute, context, merging);
+        // A clip that repeats itself exactly (a hand-made loop) scores 0 one cycle apart; its
+        // scale is then a small part of how different its own frames are from each other.
+        const double self = median_of_finite(pairs[pair_index(c, c)].band_minimum);
+        result.self_scores[c] =
+            std::isnan(self) ? self : std::max(self, loop_floor * pairs[pair_index(c, c)].median_score);
+        pairs[pair_index(c, c)].band_minimum = {};
     }
+    std::vector<double> scale = result.self_scores;
+    if (options.rule == threshold_rule::relative) {
+        const double typical = median_of_finite(result.self_scores);
+        if (std::isnan(typical))
+            throw input_error(clips.empty() ? std::string("clips") : clips.front().name,
+                              "every clip is shorter than 0.5 s, too short for a self score; "
+                              "use an absolute or percentile threshold");
+        for (auto& s : scale)
+            if (std::isnan(s)) s = typical;
+    }
+    const auto pair_threshold = [&](int ca, int cb) -> std::optional<double> {
+        if (options.rule == threshold_rule::relative)
+            return options.relative_threshold * std::max(scale[ca], scale[cb]);
+        return absolute;
+    };
+    for (int ca = 0; ca < count; ++ca)
+        for (int cb = 0; cb < count; ++cb)
+            if (ca != cb)
+                pairs[pair_index(ca, cb)] =
+                    search_pair(clips, ca, cb, pair_threshold(ca, cb), context, merging);
+
+    const double global = options.rule == threshold_rule::percentile
+                              ? context.histogram.percentile(options.percentile)
+                              : options.threshold;
+    result.pair_thresholds.resize(pairs.size());
+    for (int ca = 0; ca < count; ++ca)
+        for (int cb = 0; cb < count; ++cb) {
+            auto& pair = pairs[pair_index(ca, cb)];
+            const double threshold =
+                options.rule == threshold_rule::relative ? *pair_threshold(ca, cb) : global;
+            result.pair_thresholds[pair_index(ca, cb)] = threshold;
+            result.largest_threshold = std::max(result.largest_threshold, threshold);
+            result.minima_found += pair.minima;
+            std::vector<transition_candidate> kept;
+            for (const auto& m : pair.candidates)
+                if (m.score < threshold) kept.push_back(m);
+            if (options.cap_per_pair && static_cast<int>(kept.size()) > *options.cap_per_pair) {
+                keep_best(kept, static_cast<std::size_t>(*options.cap_per_pair));
+                std::sort(kept.begin(), kept.end(), by_frames);
+            }
+            result.candidates.insert(result.candidates.end(), kept.begin(), kept.end());
+            result.spares.insert(result.spares.end(), pair.spares.begin(), pair.spares.end());
+            pair = {};
+        }
+    result.pairs_scored = context.total;
     return result;
 }
 

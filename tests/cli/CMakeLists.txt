@@ -7,13 +7,17 @@ file(WRITE ${work}/bad_frame.bvh
   "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n End Site\n {\n  OFFSET 0 1 0\n }\n}\n"
   "MOTION\nFrames: 2\nFrame Time: 0.1\n0 0 0\n0 0\n")
 
-# cli_test(NAME EXIT code ARGS args... [STDERR text] [STDOUT regex] [NO_FILE path] [FILE path regex] [NEEDS fixtures])
+# cli_test(NAME EXIT code ARGS args... [STDERR text] [STDERR_MATCHES regex] [STDOUT regex] [NO_FILE path]
+#          [FILE path regex] [NEEDS fixtures])
 function(cli_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 T "" "EXIT;STDERR;STDOUT;NO_FILE;NEEDS" "ARGS;FILE")
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "EXIT;STDERR;STDERR_MATCHES;STDOUT;NO_FILE;NEEDS" "ARGS;FILE")
   set(defs -DEXPECT_EXIT=${T_EXIT})
   if(DEFINED T_STDERR)
     string(REPLACE ";" "^^" stderr_arg "${T_STDERR}")
     list(APPEND defs "-DEXPECT_STDERR=${stderr_arg}")
+  endif()
+  if(DEFINED T_STDERR_MATCHES)
+    list(APPEND defs "-DSTDERR_MATCHES=${T_STDERR_MATCHES}")
   endif()
   if(DEFINED T_STDOUT)
     list(APPEND defs "-DSTDOUT_MATCHES=${T_STDOUT}")
@@ -102,6 +106,24 @@ cli_test(synth_bad_graph EXIT 1 ARGS synth ${work}/not_a_graph.json --seconds 1 
          STDERR "graphbuild: error: ${work}/not_a_graph.json: not a graph JSON: [json.exception.out_of_range.403] key 'metric' not found")
 cli_test(build_mixed_skeletons EXIT 1 ARGS build ${bandai} ${data}/cmu/131_01.bvh --out ${work}/never.json NO_FILE ${work}/never.json
          STDERR "graphbuild: error: ${data}/cmu/131_01.bvh: its skeleton differs from ${bandai}'s; a motion graph needs clips of one skeleton")
+# Coverage: without bridges the brisk and slow walks are islands of their own.
+cli_test(build_names_lost_clips EXIT 0 NEEDS demo_walks ARGS build ${work}/demo --no-bridges --out ${work}/islands.json
+         STDERR_MATCHES "coverage: 3 of 5 clips \\(60.0 %\\).*\ngraphbuild: warning: clips lost from the graph: walk_brisk, walk_slow\n$")
+cli_test(build_min_coverage EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --no-bridges --min-coverage 90 --quiet
+         --out ${work}/never.json NO_FILE ${work}/never.json
+         STDERR_MATCHES "^graphbuild: error: the graph keeps 3 of 5 clips \\(60 %\\) and [0-9.]+ % of the frames, below the minimum coverage 90 %; lost: walk_brisk, walk_slow\n$")
+cli_test(build_empty_graph EXIT 1 ARGS build ${bandai} --threshold 1e-6 --quiet --out ${work}/never.json NO_FILE ${work}/never.json
+         STDERR "graphbuild: error: no transitions: no cycle of transitions joins the clips, so the graph would be empty (the largest pair threshold was 1e-06; raise it, or give clips that come closer to each other)")
+cli_test(build_bad_spacing EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --spacing -1 --out ${work}/never.json NO_FILE ${work}/never.json
+         STDERR "graphbuild: error: --spacing: must be in [0, 60], got -1")
+cli_test(build_bad_bridge_blend EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --bridge-blend-seconds 0.1 --out ${work}/never.json
+         STDERR "graphbuild: error: --bridge-blend-seconds: must be in [blend_seconds, 10], got 0.1")
+cli_test(inspect_text EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json
+         STDOUT "components +1 strongly connected, 0 dead ends\ncoverage +5 of 5 clips .*walk_turn_right")
+cli_test(inspect_json EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json --json
+         STDOUT "\"components\": 1,\n  \"dead_ends\": 0,.*\"clip_edge_frames\": {")
+cli_test(inspect_bad_graph EXIT 1 ARGS inspect ${work}/not_a_graph.json
+         STDERR "graphbuild: error: ${work}/not_a_graph.json: not a graph JSON: [json.exception.out_of_range.403] key 'metric' not found")
 file(MAKE_DIRECTORY ${work}/empty)
 cli_test(build_empty_folder EXIT 1 ARGS build ${work}/empty STDERR "graphbuild: error: ${work}/empty: no .bvh files in this folder")
 cli_test(build_missing_file EXIT 1 ARGS build ${work}/missing.bvh STDERR "graphbuild: error: ${work}/missing.bvh: cannot open file")

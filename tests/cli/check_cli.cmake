@@ -1,5 +1,6 @@
 # Runs one graphbuild command line and checks what it did.
-#   -DCOMMAND="exe^^arg^^..."  -DEXPECT_EXIT=N  [-DEXPECT_STDERR=exact text]  [-DSTDOUT_MATCHES=regex]
+#   -DCOMMAND="exe^^arg^^..."  -DEXPECT_EXIT=N  [-DEXPECT_STDERR=exact text]  [-DSTDERR_MATCHES=regex]
+#   [-DSTDOUT_MATCHES=regex]
 #   [-DNO_FILE=path]: a path that must not exist afterwards (no half-written output).
 #   [-DFILE_MATCHES=path^^regex]: a file that must exist and match.
 string(REPLACE "^^" ";" COMMAND "${COMMAND}")
@@ -18,6 +19,9 @@ if(DEFINED EXPECT_STDERR)
   if(NOT err_stripped STREQUAL EXPECT_STDERR)
     message(FATAL_ERROR "stderr was\n  ${err_stripped}\nexpected\n  ${EXPECT_STDERR}")
   endif()
+endif()
+if(DEFINED STDERR_MATCHES AND NOT err MATCHES "${STDERR_MATCHES}")
+  message(FATAL_ERROR "stderr does not match ${STDERR_MATCHES}:\n${err}")
 endif()
 if(DEFINED STDOUT_MATCHES AND NOT out MATCHES "${STDOUT_MATCHES}")
   message(FATAL_ERROR "stdout does not match ${STDOUT_MATCHES}:\n${out}")

@@ -1,74 +1,78 @@
-#include "motion_graph.hpp"
-
 #include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/strong_components.hpp>
-#include <map>
-#include <motion/scoring.hpp>
+#include <motion/motion_graph.hpp>
 #include <tuple>
 
-namespace graphbuild {
+namespace motion {
 
-graph_transition describe_transition(const motion::frame_features& a, const motion::frame_features& b,
-                                     const motion::transition_candidate& c, int half, int slope_limit) {
-    graph_transition t;
-    t.candidate = c;
-    t.alignment = motion::align_frames(a, b, c.from_frame, c.to_frame);
-    t.blend_frames = 2 * half + 1;
-    const Eigen::MatrixXf grid = motion::score_block(a, b, c.from_frame - half, c.from_frame + half + 1,
-                                                     c.to_frame - half, c.to_frame + half + 1);
-    const motion::blending_curve local = motion::best_blending_curve(grid, slope_limit);
-    for (const auto& [p, q] : local) t.curve.emplace_back(c.from_frame - half + p, c.to_frame - half + q);
-    t.curve_cost = motion::curve_cost(grid, local) / static_cast<double>(local.size());
-    return t;
+std::vector<std::vector<int>> motion_graph::out_edges() const {
+    std::vector<std::vector<int>> out(nodes.size());
+    for (std::size_t e = 0; e < edges.size(); ++e) out[edges[e].from].push_back(static_cast<int>(e));
+    return out;
 }
 
-motion_graph make_motion_graph(const std::vector<int>& clip_frames,
-                               std::vector<graph_transition> transitions) {
+motion_graph assemble_graph(metric scoring_metric, std::vector<graph_clip> clips,
+                            std::vector<graph_transition> transitions) {
     motion_graph g;
-    std::vector<std::vector<int>> frames(clip_frames.size());
-    for (std::size_t c = 0; c < clip_frames.size(); ++c) frames[c] = {0, clip_frames[c] - 1};
+    g.scoring_metric = std::move(scoring_metric);
+    std::vector<std::vector<int>> frames(clips.size());
+    for (std::size_t c = 0; c < clips.size(); ++c) frames[c] = {0, clips[c].frames - 1};
     for (const auto& t : transitions) {
         frames[t.candidate.from_clip].push_back(t.leave_frame());
         frames[t.candidate.to_clip].push_back(t.arrive_frame());
     }
-    std::map<std::pair<int, int>, int> id;
+    std::vector<int> first_node(clips.size());
     for (std::size_t c = 0; c < frames.size(); ++c) {
         auto& f = frames[c];
         std::sort(f.begin(), f.end());
         f.erase(std::unique(f.begin(), f.end()), f.end());
+        first_node[c] = static_cast<int>(g.nodes.size());
         for (std::size_t n = 0; n < f.size(); ++n) {
-            id[{static_cast<int>(c), f[n]}] = static_cast<int>(g.nodes.size());
             g.nodes.push_back({static_cast<int>(c), f[n]});
             if (n > 0)
                 g.edges.push_back(
                     {static_cast<int>(g.nodes.size()) - 2, static_cast<int>(g.nodes.size()) - 1});
         }
     }
+    const auto node_at = [&](int clip, int frame) {
+        const auto& f = frames[clip];
+        return first_node[clip] + static_cast<int>(std::lower_bound(f.begin(), f.end(), frame) - f.begin());
+    };
     for (std::size_t t = 0; t < transitions.size(); ++t) {
         const auto& c = transitions[t].candidate;
-        g.edges.push_back({id.at({c.from_clip, transitions[t].leave_frame()}),
-                           id.at({c.to_clip, transitions[t].arrive_frame()}), edge_kind::transition, c.score,
+        g.edges.push_back({node_at(c.from_clip, transitions[t].leave_frame()),
+                           node_at(c.to_clip, transitions[t].arrive_frame()), edge_kind::transition, c.score,
                            static_cast<int>(t)});
     }
+    g.clips = std::move(clips);
     g.transitions = std::move(transitions);
     return g;
 }
 
-pruning_summary prune_to_largest_component(motion_graph& graph) {
+graph_components strong_components(const motion_graph& graph) {
     using boost_graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS>;
     boost_graph bg(graph.nodes.size());
     for (const auto& e : graph.edges) boost::add_edge(e.from, e.to, bg);
-    std::vector<int> component(graph.nodes.size());
+    graph_components components;
+    components.of_node.resize(graph.nodes.size());
+    if (!graph.nodes.empty())
+        components.count = static_cast<int>(boost::strong_components(bg, components.of_node.data()));
+    return components;
+}
+
+pruning_summary prune_graph(motion_graph& graph, std::optional<std::int64_t> island_frames) {
+    const graph_components components = strong_components(graph);
+    const std::vector<int>& component = components.of_node;
     pruning_summary summary;
-    summary.components =
-        graph.nodes.empty() ? 0 : static_cast<int>(boost::strong_components(bg, component.data()));
+    summary.components = components.count;
 
     const auto piece_frames = [&](const graph_edge& e) {
         return graph.nodes[e.to].frame - graph.nodes[e.from].frame;
     };
-    std::vector<std::tuple<std::int64_t, int, int>> size(summary.components,
-                                                         {0, 0, 0});  // frames, nodes, -lowest id
+    // Per component: frames of clip edges inside it, nodes, and minus its lowest node id, so that
+    // the largest tuple is the component to keep.
+    std::vector<std::tuple<std::int64_t, int, int>> size(components.count, {0, 0, 0});
     for (int n = static_cast<int>(graph.nodes.size()) - 1; n >= 0; --n) {
         auto& [frames, nodes, lowest] = size[component[n]];
         ++nodes;
@@ -77,18 +81,25 @@ pruning_summary prune_to_largest_component(motion_graph& graph) {
     for (const auto& e : graph.edges)
         if (e.kind == edge_kind::clip && component[e.from] == component[e.to])
             std::get<0>(size[component[e.from]]) += piece_frames(e);
-    const int keep = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+    std::vector<bool> keep(components.count, false);
+    if (components.count > 0) keep[std::max_element(size.begin(), size.end()) - size.begin()] = true;
+    if (island_frames)
+        for (int c = 0; c < components.count; ++c)
+            if (std::get<0>(size[c]) > 0 && std::get<0>(size[c]) >= *island_frames) keep[c] = true;
+    summary.components_kept = static_cast<int>(std::count(keep.begin(), keep.end(), true));
 
     std::vector<int> new_node(graph.nodes.size(), -1);
     std::vector<graph_node> nodes;
     for (std::size_t n = 0; n < graph.nodes.size(); ++n)
-        if (component[n] == keep) {
+        if (keep[component[n]]) {
             new_node[n] = static_cast<int>(nodes.size());
             nodes.push_back(graph.nodes[n]);
         }
     std::vector<graph_transition> transitions;
     std::vector<graph_edge> edges;
     for (const auto& e : graph.edges) {
+        // An edge between two kept components stays: every kept component is closed, so a walk
+        // that takes it cannot get stuck.
         const bool kept = new_node[e.from] >= 0 && new_node[e.to] >= 0;
         if (e.kind == edge_kind::clip) {
             (kept ? summary.frames_kept : summary.frames_lost) += piece_frames(e);
@@ -113,4 +124,4 @@ pruning_summary prune_to_largest_component(motion_graph& graph) {
     return summary;
 }
 
-}  // namespace graphbuild
+}  // namespace motion
