@@ -12,7 +12,8 @@ rm -rf "$demo"
 mkdir -p "$demo"
 graphbuild=build/graphbuild/graphbuild
 build/examples/make_walks "$demo/clips" >/dev/null
-"$graphbuild" build "$demo/clips" --cap 4 --out "$demo/graph.json" --dot "$demo/graph.dot" --heatmaps "$demo/heatmaps"
+"$graphbuild" build "$demo/clips" --out "$demo/graph.json" --dot "$demo/graph.dot" --heatmaps "$demo/heatmaps"
+"$graphbuild" inspect "$demo/graph.json"
 "$graphbuild" synth "$demo/graph.json" --seconds 20 --seed 1 --out "$demo/walk.bvh"
 "$graphbuild" info "$demo/walk.bvh"
 echo

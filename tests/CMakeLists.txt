@@ -33,6 +33,7 @@ add_subdirectory(cli)
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -DSANITIZE=${MOTION_SANITIZE}
+          -DDATA_DIR=${MOTION_DATA_DIR} -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/examples -DMAKE_WALKS=$<TARGET_FILE:make_walks>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 
 if(MOTION_FUZZ)

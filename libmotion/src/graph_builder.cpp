@@ -88,6 +88,9 @@ std::vector<ranked_candidate> ranked_bridges(const transition_search_result& sea
     return out;
 }
 
+/// How much worse than the bridge it moves a merged bridge may score.
+constexpr double merge_slack = 1.25;
+
 /// The transitions chosen so far and the nodes they take along the clips, where no two nodes of
 /// one clip are closer than the spacing unless they are one node.
 class transition_selection {
@@ -98,12 +101,14 @@ class transition_selection {
 
     const std::vector<ranked_candidate>& chosen() const { return chosen_; }
 
-    /// Takes `r` if the spacing allows both its nodes; tells whether it did.
-    bool take(const ranked_candidate& r) {
+    /// Takes `r` if the spacing allows both its nodes (or, with `spaced` false, whatever nodes
+    /// are near); tells whether it did.
+    bool take(const ranked_candidate& r, bool spaced = true) {
         const auto& c = r.candidate;
-        if (!allows(c.from_clip, r.leave_frame()) || !allows(c.to_clip, r.arrive_frame())) return false;
+        if (spaced && (!allows(c.from_clip, r.leave_frame()) || !allows(c.to_clip, r.arrive_frame())))
+            return false;
         // A transition from a clip onto itself must keep its own two nodes apart too.
-        if (c.from_clip == c.to_clip && r.leave_frame() != r.arrive_frame() &&
+        if (spaced && c.from_clip == c.to_clip && r.leave_frame() != r.arrive_frame() &&
             std::abs(r.leave_frame() - r.arrive_frame()) < spacing_)
             return false;
         if (!joined_.insert({c.from_clip, r.leave_frame(), c.to_clip, r.arrive_frame()}).second) return false;
@@ -126,8 +131,9 @@ class transition_selection {
 
     /// Takes `r`, or else `r` merged into nodes taken nearby: each end moved by the few frames
     /// that put it on a node closer than the spacing (or left where it is), the moved pair scored
-    /// again and taken if it stays within `limit` times its pair's threshold. The least move
-    /// that works wins. Tells whether it took one.
+    /// again and taken if it stays within `limit` times its pair's threshold and, for a bridge,
+    /// scores at most merge_slack times what `r` did (its blend was sized for that). The least
+    /// move that works wins. Tells whether it took one.
     bool take_merged(const ranked_candidate& r, double limit) {
         if (take(r)) return true;
         const auto& c = r.candidate;
@@ -160,7 +166,8 @@ class transition_selection {
                 score_block(a, b, moved.candidate.from_frame, moved.candidate.from_frame + 1,
                             moved.candidate.to_frame, moved.candidate.to_frame + 1)(0, 0);
             moved.ratio = moved.candidate.score / search_->threshold(c.from_clip, c.to_clip);
-            if (moved.ratio <= limit && take(moved)) return true;
+            if (moved.ratio <= (r.bridge ? std::min(limit, merge_slack * r.ratio) : limit) && take(moved))
+                return true;
         }
         return false;
     }
@@ -191,7 +198,8 @@ class transition_selection {
 /// exit arrive before its target's exit could: then each clip's stretch from entry to exit reaches
 /// the stretches of the clips its anchors join, and short clips (runs) are not left before they
 /// are entered. A clip with no such transition under its thresholds gets a bridge instead. Then
-/// every other candidate, best ratio first, where the spacing allows.
+/// every other candidate, best ratio first, where the spacing allows, those between two clips
+/// before those within one.
 void choose_spaced(transition_selection& selection, std::span<const frame_features> features,
                    const std::vector<ranked_candidate>& regular, const std::vector<ranked_candidate>& bridges,
                    double bridge_limit, int reach, int half) {
@@ -228,7 +236,11 @@ void choose_spaced(transition_selection& selection, std::span<const frame_featur
         for (const auto* ends : {&entries[c], &exits[c]})
             for (const std::size_t k : *ends)
                 if (selection.take_merged(candidate(k), k < regular.size() ? 1.0 : bridge_limit)) break;
-    for (const auto& r : regular) selection.take(r);
+    // Transitions between clips before those within one: a hand-made loop's own transitions all
+    // score about 0 and would take every node of it.
+    for (const bool within : {false, true})
+        for (const auto& r : regular)
+            if ((r.candidate.from_clip == r.candidate.to_clip) == within) selection.take(r);
 }
 
 /// Nodes reachable from `start` (a flag per node) along the edges, or against them.
@@ -319,16 +331,17 @@ struct merge_candidate {
 };
 
 /// Joins islands (strongly connected components with clip frames, apart from the largest) to the
-/// largest, one at a time, with up to `per_island` bridges each way where a way is missing, the
-/// lowest scores first (bridges join unlike motion, so their ratios to thresholds of unlike clips
-/// compare less well than their scores), each between another pair of clips. Tells whether it
-/// joined any.
-bool add_bridges(transition_selection& selection, const std::vector<graph_clip>& clips,
-                 const std::vector<ranked_candidate>& bridges, double bridge_limit, int per_island) {
-    std::vector<const ranked_candidate*> by_score;
-    for (const auto& b : bridges) by_score.push_back(&b);
-    std::stable_sort(by_score.begin(), by_score.end(),
-                     [](const auto* x, const auto* y) { return x->candidate.score < y->candidate.score; });
+/// largest, one at a time, with up to `per_island` transitions each way, each at another clip of
+/// the island, the lowest scores first: regular candidates where the spacing lets them in, else
+/// bridges (they join unlike motion, so their ratios to thresholds of unlike clips compare less
+/// well than their scores). Tells whether it joined any.
+bool join_islands(transition_selection& selection, const std::vector<graph_clip>& clips,
+                  const std::vector<merge_candidate>& candidates, int per_island) {
+    std::vector<const merge_candidate*> by_score;
+    for (const auto& m : candidates) by_score.push_back(&m);
+    std::stable_sort(by_score.begin(), by_score.end(), [](const auto* x, const auto* y) {
+        return x->candidate->candidate.score < y->candidate->candidate.score;
+    });
     bool joined_any = false;
     for (;;) {
         const graph_shape shape(clips, selection.chosen());
@@ -336,28 +349,47 @@ bool add_bridges(transition_selection& selection, const std::vector<graph_clip>&
         const std::vector<bool> main = shape.members(shape.by_size.front());
         const std::vector<bool> from_main = reachable(shape.graph, main, true);
         const std::vector<bool> to_main = reachable(shape.graph, main, false);
-        // Takes the best bridges from nodes reached from `from` to nodes that reach `to`; tells how many.
-        const auto join = [&](const std::vector<bool>& from, const std::vector<bool>& to) {
-            std::set<std::pair<int, int>> pairs;
-            for (const auto* b : by_score) {
-                const auto& c = b->candidate;
-                if (static_cast<int>(pairs.size()) == per_island) break;
-                if (!pairs.contains({c.from_clip, c.to_clip}) &&
-                    shape.reached_from(from, c.from_clip, b->leave_frame()) &&
-                    shape.reaches(to, c.to_clip, b->arrive_frame()) &&
-                    selection.take_merged(*b, bridge_limit))
-                    pairs.insert({c.from_clip, c.to_clip});
+        // Takes the best candidates that leave after a node flagged in `from` and arrive before
+        // one flagged in `to`, each at another clip of the island's side; tells how many. When
+        // the island needs a way and no candidate fits the spacing, the best is taken unspaced:
+        // a short clip edge costs less than an island lost.
+        const auto join = [&](const std::vector<bool>& from, const std::vector<bool>& to, bool into_island,
+                              bool needed) {
+            std::set<int> island_clips;
+            const merge_candidate* first_fit = nullptr;
+            for (const auto* m : by_score) {
+                const ranked_candidate& b = *m->candidate;
+                const auto& c = b.candidate;
+                const int island_clip = into_island ? c.to_clip : c.from_clip;
+                if (static_cast<int>(island_clips.size()) == per_island) break;
+                if (island_clips.contains(island_clip) ||
+                    !shape.reached_from(from, c.from_clip, b.leave_frame()) ||
+                    !shape.reaches(to, c.to_clip, b.arrive_frame()))
+                    continue;
+                if (!first_fit) first_fit = m;
+                if (selection.take_merged(b, m->limit)) island_clips.insert(island_clip);
             }
-            return static_cast<int>(pairs.size());
+            if (island_clips.empty() && needed && first_fit && selection.take(*first_fit->candidate, false))
+                return 1;
+            return static_cast<int>(island_clips.size());
         };
         bool joined = false;
         for (std::size_t k = 1; k < shape.by_size.size() && !joined; ++k) {
             const std::vector<bool> island = shape.members(shape.by_size[k]);
             const auto any = std::find(island.begin(), island.end(), true) - island.begin();
             // Both ways must be found before either is kept, or an island would get a one-way door.
-            const int in = from_main[any] ? 0 : join(from_main, reachable(shape.graph, island, false));
-            if (!from_main[any] && in == 0) continue;
-            if (!to_main[any] && join(reachable(shape.graph, island, true), to_main) == 0) {
+            // Ways the graph already has still get bridges beside them: a walk can then go in and
+            // out at more than one place.
+            // Straight between the two first; where none fits, through what reaches the island
+            // or what it reaches.
+            int in = join(main, island, true, false);
+            if (in == 0 && !from_main[any])
+                in = join(from_main, reachable(shape.graph, island, false), true, true);
+            if (in == 0 && !from_main[any]) continue;
+            int out = join(island, main, false, false);
+            if (out == 0 && !to_main[any])
+                out = join(reachable(shape.graph, island, true), to_main, false, true);
+            if (out == 0 && !to_main[any]) {
                 for (int n = 0; n < in; ++n) selection.undo_last();
                 continue;
             }
@@ -548,9 +580,8 @@ graph_build_result build_motion_graph(std::span<const frame_features> features,
     std::stable_sort(merges.begin(), merges.end(),
                      [](const auto& x, const auto& y) { return x.candidate->ratio < y.candidate->ratio; });
     for (int pass = 0; pass < 8; ++pass) {
-        const bool bridged = settings.bridges && add_bridges(selection, clips, bridges, settings.bridge_limit,
-                                                             settings.bridges_per_island);
-        if (!extend_coverage(selection, clips, merges, std::max(spacing_frames, 1)) && !bridged) break;
+        const bool joined = join_islands(selection, clips, merges, settings.bridges_per_island);
+        if (!extend_coverage(selection, clips, merges, std::max(spacing_frames, 1)) && !joined) break;
     }
 
     const std::vector<ranked_candidate>& chosen = selection.chosen();
