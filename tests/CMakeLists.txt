@@ -11,8 +11,10 @@ add_executable(unit_tests
   bvh_errors_test.cpp
   kinematics_test.cpp
   metric_test.cpp
+  minima_test.cpp
   period_test.cpp
   perceptual_test.cpp
+  reference_test.cpp
   resample_test.cpp
   scoring_test.cpp
   timewarp_test.cpp
@@ -25,7 +27,16 @@ target_compile_definitions(unit_tests PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR
                            MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
 
 include(Catch)
-catch_discover_tests(unit_tests)
+# A test whose name does not reach ctest whole (discovery splits names at ';') would match nothing
+# and pass; -w NoTests makes "no test matched" a failure, and the check below refuses such names.
+catch_discover_tests(unit_tests EXTRA_ARGS -w NoTests)
+file(GLOB test_sources ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${test_sources})
+  file(STRINGS ${source} cases REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(cases)
+    message(FATAL_ERROR "${source}: a test name holds ';', which ctest discovery splits: ${cases}")
+  endif()
+endforeach()
 
 add_subdirectory(cli)
 

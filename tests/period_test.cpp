@@ -1,6 +1,8 @@
 // Walk periods and whole-clip comparison.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <motion/alignment.hpp>
 #include <motion/bvh.hpp>
 #include <motion/clip_distance.hpp>
 #include <motion/kinematics.hpp>
@@ -86,6 +88,21 @@ TEST_CASE("a looping period closes its seam", "[period][data]") {
             within = std::max(within, loop.rotations_at(n)[k].angularDistance(loop.rotations_at(n - 1)[k]));
     }
     CHECK(seam <= 1.1 * within);
+
+    // Played again from its start, the next cycle stands where the original's next cycle does:
+    // frame 0 moved by the alignment of the period's end onto its start. Across the seam the
+    // pelvis steps about as far as between neighbours, not back to where the loop began.
+    const int pelvis = motion::find_pelvis(loop);
+    const auto world = motion::forward_kinematics(loop);
+    const motion::floor_alignment next_cycle =
+        motion::align_frames(f, f, p.start_frame + p.period_frames, p.start_frame);
+    const auto at = [&](int frame) { return world.positions_at(frame)[pelvis]; };
+    std::vector<double> steps;
+    for (int n = 1; n < loop.frames; ++n) steps.push_back((at(n) - at(n - 1)).norm());
+    std::sort(steps.begin(), steps.end());
+    const double across = (next_cycle.apply(at(0)) - at(loop.frames - 1)).norm();
+    CHECK(across <= 1.5 * steps.back());
+    CHECK(across >= 0.5 * steps[steps.size() / 2]);
 }
 
 TEST_CASE("comparing a walk with itself gives 0, and turned, moved or swapped clips the same",
@@ -124,7 +141,7 @@ TEST_CASE("a walk against a copy of itself 10 % slower scores near 0 along a cur
     CHECK(static_cast<double>(b_steps) / a_steps == Approx(1.1).margin(0.08));
 }
 
-TEST_CASE("the distance table is symmetric with zeros on the diagonal and any thread count gives the same",
+TEST_CASE("the distance table holds each pair's comparison, and any thread count gives the same",
           "[compare][data]") {
     const auto m = motion::default_metric();
     std::vector<motion::frame_features> clips;
@@ -133,7 +150,12 @@ TEST_CASE("the distance table is symmetric with zeros on the diagonal and any th
     const auto one = motion::clip_distance_table(clips, 1);
     const auto two = motion::clip_distance_table(clips, 2);
     CHECK(one == two);
+    // Each entry is the comparison of its two clips, whichever way round the table computed it.
+    for (std::size_t a = 0; a < clips.size(); ++a)
+        for (std::size_t b = a + 1; b < clips.size(); ++b) {
+            CHECK(one(a, b) == Approx(motion::compare_clips(clips[a], clips[b]).distance));
+            CHECK(one(b, a) == one(a, b));
+        }
     CHECK(one.diagonal().isZero());
-    CHECK(one == one.transpose());
     CHECK(one(0, 1) < one(0, 2));  // two takes of one style are closer than two styles
 }

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <motion/bvh.hpp>
 #include <motion/input_error.hpp>
+#include <motion/resample.hpp>
 #include <motion/scoring.hpp>
 #include <numbers>
 

@@ -202,3 +202,48 @@ TEST_CASE("a blend starts near A, ends at B and stays between them", "[blend][da
               first_a.rotations[k].angularDistance(first_b.rotations[k]) * 0.05 + 1e-9);
     }
 }
+
+TEST_CASE("a blend moves the pelvis between the placed sources with A's weight alpha(p), frame by frame",
+          "[blend][data]") {
+    const auto a = walk("004");
+    const auto b = walk("005");
+    const int pelvis = motion::find_pelvis(a);
+    const motion::floor_alignment where_a{0.4, 30, -20}, where_b{-1.1, 250, 80};
+    // A curve with a warp: steps of A alone and of B alone.
+    const motion::blending_curve curve{{40, 60}, {41, 60}, {42, 61}, {43, 62}, {43, 63},
+                                       {44, 64}, {45, 65}, {46, 65}, {47, 66}};
+    const auto frames = motion::blend_along(a, where_a, b, where_b, curve, pelvis);
+    REQUIRE(frames.size() == curve.size());
+    const auto world_a = motion::forward_kinematics(a);
+    const auto world_b = motion::forward_kinematics(b);
+    const int k = static_cast<int>(curve.size());
+    for (int p = 0; p < k; ++p) {
+        INFO("blend frame " << p);
+        // The blended pose's pelvis, by forward kinematics of the pose as one frame of a clip.
+        motion::clip one = a;
+        one.frames = 1;
+        one.rotations = frames[p].rotations;
+        one.translations = frames[p].translations;
+        const auto world = motion::forward_kinematics(one);
+        const double alpha = motion::blend_weight(p, k);
+        const Eigen::Vector3d from_a = where_a.apply(world_a.positions_at(curve[p].first)[pelvis]);
+        const Eigen::Vector3d from_b = where_b.apply(world_b.positions_at(curve[p].second)[pelvis]);
+        CHECK((world.positions_at(0)[pelvis] - (alpha * from_a + (1 - alpha) * from_b)).norm() < 1e-9);
+        // Its world rotation turns from A's toward B's by 1 - alpha of the angle between them.
+        const Eigen::Quaterniond qa = where_a.rotation() * world_a.rotations_at(curve[p].first)[pelvis];
+        const Eigen::Quaterniond qb = where_b.rotation() * world_b.rotations_at(curve[p].second)[pelvis];
+        const Eigen::Quaterniond q = world.rotations_at(0)[pelvis];
+        CHECK(q.angularDistance(qa) == Approx((1 - alpha) * qa.angularDistance(qb)).margin(1e-9));
+        CHECK(q.angularDistance(qb) == Approx(alpha * qa.angularDistance(qb)).margin(1e-9));
+        // Every joint below the pelvis turns the same way, relative to its parent.
+        for (int j = pelvis + 1; j < a.points(); ++j) {
+            const auto& ra = a.rotations_at(curve[p].first)[j];
+            const auto& rb = b.rotations_at(curve[p].second)[j];
+            CHECK(frames[p].rotations[j].angularDistance(ra) ==
+                  Approx((1 - alpha) * ra.angularDistance(rb)).margin(1e-9));
+        }
+    }
+    // The first frame is nearly all A, the last all B.
+    CHECK(motion::blend_weight(0, k) > 0.95);
+    CHECK(motion::blend_weight(k - 1, k) == 0);
+}
