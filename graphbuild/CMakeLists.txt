@@ -4,6 +4,7 @@ find_package(PNG REQUIRED)
 # What only the command line needs: progress bars, heatmap PNGs, clip tables.
 add_library(graphbuild_core STATIC
   heatmap.cpp
+  inputs.cpp
   progress.cpp
   tables.cpp
 )
@@ -23,4 +24,5 @@ add_executable(graphbuild
   synth_command.cpp
 )
 target_link_libraries(graphbuild PRIVATE graphbuild_core CLI11::CLI11 nlohmann_json::nlohmann_json motion_warnings)
+target_compile_definitions(graphbuild PRIVATE MOTIONGRAPH_VERSION="${PROJECT_VERSION}")
 install(TARGETS graphbuild RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -15,50 +15,39 @@
 
 #include "commands.hpp"
 #include "heatmap.hpp"
+#include "inputs.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 
 namespace graphbuild {
 namespace {
 
-/// The BVH files named, with folders expanded to every .bvh below them, each folder's in order.
-std::vector<std::filesystem::path> expand_inputs(const std::vector<std::string>& inputs) {
-    std::vector<std::filesystem::path> files;
-    for (const auto& input : inputs) {
-        const std::filesystem::path path(input);
-        if (!std::filesystem::is_directory(path)) {
-            files.push_back(path);
-            continue;
-        }
-        std::vector<std::filesystem::path> found;
-        for (const auto& entry : std::filesystem::recursive_directory_iterator(path))
-            if (entry.is_regular_file() && entry.path().extension() == ".bvh") found.push_back(entry.path());
-        if (found.empty()) throw motion::input_error(input, "no .bvh files in this folder");
-        std::sort(found.begin(), found.end());
-        files.insert(files.end(), found.begin(), found.end());
-    }
-    return files;
-}
-
-void write_heatmaps(const std::filesystem::path& folder, const std::vector<motion::clip>& clips,
-                    const motion::metric& metric, const motion::graph_build_result& built, int threads) {
-    std::filesystem::create_directories(folder);
-    std::vector<motion::frame_features> features;
-    for (const auto& c : clips) features.push_back(motion::make_features(c, metric));
-    std::map<std::pair<int, int>, heatmap_marks> marks;
+/// A heatmap PNG per clip pair, added to `outputs` (each scored when it is written).
+void add_heatmaps(motion::output_files& outputs, const std::filesystem::path& folder,
+                  const std::vector<motion::clip>& clips, const motion::metric& metric,
+                  const motion::graph_build_result& built, int threads) {
+    auto features = std::make_shared<std::vector<motion::frame_features>>();
+    for (const auto& c : clips) features->push_back(motion::make_features(c, metric));
+    for (const auto& a : *features)
+        for (const auto& b : *features) check_matrix_size(a, b);
+    auto marks = std::make_shared<std::map<std::pair<int, int>, heatmap_marks>>();
     for (const auto& c : built.candidates)
-        marks[{c.from_clip, c.to_clip}].minima.emplace_back(c.from_frame, c.to_frame);
+        (*marks)[{c.from_clip, c.to_clip}].minima.emplace_back(c.from_frame, c.to_frame);
     for (const auto& t : built.graph.transitions)
-        marks[{t.candidate.from_clip, t.candidate.to_clip}].transitions.emplace_back(t.candidate.from_frame,
-                                                                                     t.candidate.to_frame);
-    for (std::size_t a = 0; a < features.size(); ++a)
-        for (std::size_t b = 0; b < features.size(); ++b) {
+        (*marks)[{t.candidate.from_clip, t.candidate.to_clip}].transitions.emplace_back(
+            t.candidate.from_frame, t.candidate.to_frame);
+    std::filesystem::create_directories(folder);
+    for (std::size_t a = 0; a < features->size(); ++a)
+        for (std::size_t b = 0; b < features->size(); ++b) {
             char name[48];
             std::snprintf(name, sizeof name, "%03zu_%03zu", a, b);
-            const auto path =
-                folder / (std::string(name) + "_" + features[a].name + "__" + features[b].name + ".png");
-            write_heatmap_png(path, motion::score_matrix(features[a], features[b], {.threads = threads}),
-                              marks[{static_cast<int>(a), static_cast<int>(b)}]);
+            const auto path = folder / (std::string(name) + "_" + (*features)[a].name + "__" +
+                                        (*features)[b].name + ".png");
+            outputs.add(path, [=](std::ostream& out) {
+                write_heatmap_png(out,
+                                  motion::score_matrix((*features)[a], (*features)[b], {.threads = threads}),
+                                  (*marks)[{static_cast<int>(a), static_cast<int>(b)}]);
+            });
         }
 }
 
@@ -108,7 +97,8 @@ void add_build_command(CLI::App& app) {
         out << text << " (default " << value << ")";
         return out.str();
     };
-    cmd->add_option("clips", opts->inputs, "BVH files, or folders searched for .bvh files")->required();
+    cmd->add_option("clips", opts->inputs, "BVH files, folders searched for .bvh files, or @LIST files")
+        ->required();
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
     auto* relative = cmd->add_option(
         "--relative", opts->relative,
@@ -174,15 +164,16 @@ void add_build_command(CLI::App& app) {
             std::string option = "--" + e.field();
             std::replace(option.begin(), option.end(), '_', '-');
             if (option_of.contains(e.field())) option = option_of.at(e.field());
-            throw motion::input_error(option, e.message());
+            throw motion::settings_error(option, e.message());
         }
 
+        const auto files = clip_files(opts->inputs);
+        std::vector<std::filesystem::path> inputs(files.begin(), files.end());
+        inputs.emplace_back(opts->metric);
+        motion::refuse_clobbering(inputs, {opts->out, opts->dot});
+        if (!opts->heatmaps.empty()) motion::refuse_clobbering(inputs, {opts->heatmaps});
         const motion::metric metric = metric_from_option(opts->metric);
-        std::vector<motion::clip> clips;
-        for (const auto& path : expand_inputs(opts->inputs)) {
-            clips.push_back(motion::load_bvh(path));
-            clips.back().source = path.string();
-        }
+        const std::vector<motion::clip> clips = load_clips(files);
         progress_reporter progress("scoring", opts->quiet);
         motion::graph_build_result built;
         try {
@@ -197,14 +188,22 @@ void add_build_command(CLI::App& app) {
         progress.finish();
         const motion::graph_file file{built.graph, settings, built.report};
 
-        if (opts->out.empty())
-            motion::write_graph_json(file, std::cout);
-        else
-            motion::save_graph_json(file, opts->out);
+        motion::output_files outputs;
+        if (opts->out.empty() || opts->out == "-") {
+            outputs.add("-", [&](std::ostream& out) { motion::write_graph_json(file, out); });
+        } else {
+            const motion::graph_file stored{
+                {file.graph.scoring_metric, motion::sources_relative_to(file.graph.clips, opts->out),
+                 file.graph.nodes, file.graph.edges, file.graph.transitions},
+                file.settings,
+                file.report};
+            outputs.add(opts->out, [stored](std::ostream& out) { motion::write_graph_json(stored, out); });
+        }
         if (!opts->dot.empty())
-            motion::write_file_atomically(
-                opts->dot, [&](std::ostream& out) { motion::write_graph_dot(file.graph, out); });
-        if (!opts->heatmaps.empty()) write_heatmaps(opts->heatmaps, clips, metric, built, settings.threads);
+            outputs.add(opts->dot, [&](std::ostream& out) { motion::write_graph_dot(file.graph, out); });
+        if (!opts->heatmaps.empty())
+            add_heatmaps(outputs, opts->heatmaps, clips, metric, built, settings.threads);
+        outputs.commit();
         if (!opts->quiet) {
             print_summary(file.report);
             if (const std::string lost = lost_clips(file.report); !lost.empty())

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "heatmap.hpp"
+#include "inputs.hpp"
 #include "options.hpp"
 #include "tables.hpp"
 
@@ -39,8 +40,9 @@ void add_period_command(CLI::App& app) {
     cmd->add_flag("--json", opts->json, "Print JSON");
     cmd->add_option("--loop-out", opts->loop_out, "Write one period as a looping BVH clip, its seam blended");
     cmd->add_option("--seam-seconds", opts->seam_seconds, "Length of the loop's blended seam (default 0.2)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0.0, 60.0));
     cmd->callback([opts] {
+        motion::refuse_clobbering({opts->file, opts->metric}, {opts->loop_out});
         const motion::metric m = metric_from_option(opts->metric);
         const motion::clip c = motion::load_bvh(opts->file);
         const motion::frame_features f = motion::make_features(c, m);
@@ -79,10 +81,11 @@ void add_compare_command(CLI::App& app) {
     cmd->add_option("b", opts->b, "BVH file B")->required();
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
     cmd->add_option("--slope-limit", opts->slope_limit, "Slope limit of the blending curve (default 2)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(1, 1000));
     cmd->add_flag("--json", opts->json, "Print JSON");
     cmd->add_option("--png", opts->png, "Draw the periods' comparison grid with the curve on it");
     cmd->callback([opts] {
+        motion::refuse_clobbering({opts->a, opts->b, opts->metric}, {opts->png});
         const motion::metric m = metric_from_option(opts->metric);
         const auto fa = motion::make_features(motion::load_bvh(opts->a), m);
         const auto fb = motion::make_features(motion::load_bvh(opts->b), m);
@@ -92,8 +95,9 @@ void add_compare_command(CLI::App& app) {
             for (const auto& [i, j] : r.curve)
                 marks.curve.emplace_back(i - r.period_a.start_frame, j - r.period_b.start_frame);
             // Periods are short: draw each frame pair large enough to see the curve.
-            write_heatmap_png(opts->png, r.grid, marks,
-                              std::max(1, 320 / static_cast<int>(std::max(r.grid.rows(), r.grid.cols()))));
+            const int scale = std::max(1, 320 / static_cast<int>(std::max(r.grid.rows(), r.grid.cols())));
+            motion::write_file_atomically(
+                opts->png, [&](std::ostream& out) { write_heatmap_png(out, r.grid, marks, scale); });
         }
         if (opts->json) {
             json j{{"a", opts->a},
@@ -124,19 +128,24 @@ void add_distances_command(CLI::App& app) {
     };
     auto opts = std::make_shared<options>();
     auto* cmd = app.add_subcommand("distances", "The table of clip distances between cyclic motions");
-    cmd->add_option("files", opts->files, "BVH files")->required();
+    cmd->add_option("files", opts->files, "BVH files, folders searched for .bvh files, or @LIST files")
+        ->required();
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
     cmd->add_option("--csv", opts->csv, "Write the table as CSV (a header row and column of names)");
     cmd->add_flag("--json", opts->json, "Print JSON");
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, 4096));
     cmd->callback([opts] {
+        const auto files = clip_files(opts->files);
+        std::vector<std::filesystem::path> inputs(files.begin(), files.end());
+        inputs.emplace_back(opts->metric);
+        motion::refuse_clobbering(inputs, {opts->csv});
         const motion::metric m = metric_from_option(opts->metric);
         std::vector<motion::frame_features> features;
         std::vector<std::string> names;
-        for (const auto& file : opts->files) {
-            features.push_back(motion::make_features(motion::load_bvh(file), m));
-            names.push_back(std::filesystem::path(file).stem().string());
+        for (const auto& c : load_clips(files)) {
+            features.push_back(motion::make_features(c, m));
+            names.push_back(c.name);
         }
         const Eigen::MatrixXd table = motion::clip_distance_table(features, opts->threads);
         if (!opts->csv.empty()) write_table_csv(opts->csv, names, table);

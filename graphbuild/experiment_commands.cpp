@@ -76,10 +76,14 @@ void add_design_command(CLI::App& app) {
         "design", "Plan a perceptual experiment: trials of four clips, each pair shown about equally often");
     cmd->add_option("--clips", opts->clips, "Clip names, or BVH files (named by their base names)")
         ->required();
-    cmd->add_option("--trials", opts->trials, "Number of trials")->required()->check(CLI::PositiveNumber);
+    cmd->add_option("--trials", opts->trials, "Number of trials")
+        ->required()
+        ->check(CLI::Range(1, 1'000'000));
     cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
     cmd->add_option("--out", opts->out, "The plan (a votes file with no choices yet)")->required();
     cmd->callback([opts] {
+        motion::refuse_clobbering(std::vector<std::filesystem::path>(opts->clips.begin(), opts->clips.end()),
+                                  {opts->out});
         std::vector<std::string> names;
         for (const auto& c : opts->clips) names.push_back(clip_name(c));
         const auto plan = motion::design_trials(names, opts->trials, opts->seed);
@@ -101,6 +105,7 @@ void add_table_command(CLI::App& app) {
                     "Write the distances as CSV, empty where a pair was never shown together");
     cmd->add_flag("--json", opts->json, "Print JSON with the counts");
     cmd->callback([opts] {
+        motion::refuse_clobbering({opts->votes}, {opts->csv});
         const auto table = motion::make_distance_table(motion::load_experiment(opts->votes));
         if (!opts->csv.empty()) write_table_csv(opts->csv, table.clips, table.distance);
         if (opts->json || opts->csv.empty())
@@ -127,10 +132,13 @@ void add_simulate_command(CLI::App& app) {
     cmd->add_option("--plan", opts->plan, "The plan from design")->required();
     cmd->add_option("--clips", opts->clips, "The plan's clips as BVH files")->required();
     cmd->add_option("--noise", opts->noise, "Gaussian noise added to each pair's distance (default 0)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0.0, 1e6));
     cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
     cmd->add_option("--out", opts->out, "The votes file to write")->required();
     cmd->callback([opts] {
+        std::vector<std::filesystem::path> inputs{opts->metric, opts->plan};
+        inputs.insert(inputs.end(), opts->clips.begin(), opts->clips.end());
+        motion::refuse_clobbering(inputs, {opts->out});
         const motion::experiment plan = motion::load_experiment(opts->plan, true);
         const auto features =
             experiment_features(plan, opts->clips, motion::load_metric(opts->metric), opts->plan);
@@ -159,12 +167,12 @@ void add_fit_command(CLI::App& app) {
     cmd->add_option("--metric", opts->metric,
                     "Starting metric: rate, window, length unit, curves (default built-in)");
     cmd->add_option("--starts", opts->starts, "Random starts per measure (default 1000)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(1, 1'000'000));
     cmd->add_option("--folds", opts->folds, "Folds of the cross-validated loss (default 5; 0: none)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, 100));
     cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, 4096));
     cmd->add_option("--out", opts->out, "The best fit as metric.json")->required();
     cmd->add_option("--report", opts->report, "Write the report (every measure fitted) as JSON");
     cmd->callback([opts] {
@@ -179,9 +187,15 @@ void add_fit_command(CLI::App& app) {
             else if (term == "velocities")
                 fit.terms[2] = true;
             else
-                throw motion::input_error(
+                throw CLI::ValidationError(
                     "--terms", "unknown term '" + term + "'; expected angles, positions or velocities");
         }
+        if (!fit.terms[0] && !fit.terms[1] && !fit.terms[2])
+            throw CLI::ValidationError("--terms",
+                                       "names no term; expected some of angles, positions, velocities");
+        std::vector<std::filesystem::path> inputs{opts->votes, opts->metric};
+        inputs.insert(inputs.end(), opts->clips.begin(), opts->clips.end());
+        motion::refuse_clobbering(inputs, {opts->out, opts->report});
         fit.starts = opts->starts;
         fit.seed = opts->seed;
         fit.threads = opts->threads;
@@ -210,11 +224,12 @@ void add_fit_command(CLI::App& app) {
             if (!best || judged(r) < judged(*best)) best = r;
         }
         report["best"] = json::parse(motion::metric_to_json(best->fitted));
-        motion::write_file_atomically(
-            opts->out, [&](std::ostream& out) { out << motion::metric_to_json(best->fitted) << "\n"; });
+        motion::output_files outputs;
+        outputs.add(opts->out,
+                    [&](std::ostream& out) { out << motion::metric_to_json(best->fitted) << "\n"; });
         if (!opts->report.empty())
-            motion::write_file_atomically(opts->report,
-                                          [&](std::ostream& out) { out << report.dump(2) << "\n"; });
+            outputs.add(opts->report, [&](std::ostream& out) { out << report.dump(2) << "\n"; });
+        outputs.commit();
     });
 }
 

@@ -129,8 +129,8 @@ std::string format_value(double v) {
 
 }  // namespace
 
-void write_heatmap_png(const std::filesystem::path& path, const Eigen::MatrixXf& scores,
-                       const heatmap_marks& marks, int scale) {
+void write_heatmap_png(std::ostream& out, const Eigen::MatrixXf& scores, const heatmap_marks& marks,
+                       int scale) {
     scale = std::max(1, scale);
     const int rows = static_cast<int>(scores.rows()) * scale;
     const int cols = static_cast<int>(scores.cols()) * scale;
@@ -166,7 +166,7 @@ void write_heatmap_png(const std::filesystem::path& path, const Eigen::MatrixXf&
                     viridis(1.0 - static_cast<double>(y - bar_top) / std::max(1, bar_bottom - bar_top - 1)));
     img.text(bar_x + bar_width + 3, bar_top, format_value(high), text_scale);
     img.text(bar_x + bar_width + 3, bar_bottom - 5 * text_scale, format_value(low), text_scale);
-    motion::write_file_atomically(path, [&](std::ostream& out) { img.write_png(out); });
+    img.write_png(out);
 }
 
 }  // namespace graphbuild

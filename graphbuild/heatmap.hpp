@@ -2,7 +2,7 @@
 // Heatmap PNGs of frame-pair scores, like the maps of the perceptual-metric paper.
 
 #include <Eigen/Core>
-#include <filesystem>
+#include <iosfwd>
 #include <utility>
 #include <vector>
 
@@ -16,8 +16,8 @@ struct heatmap_marks {
 
 /// `scale` x `scale` pixels per frame pair (row i: frame i of A, top to bottom), the viridis ramp
 /// from the lowest score (dark) to the highest (yellow), and a legend bar with the range printed
-/// beside it. Written atomically. Throws motion::input_error if the file cannot be written.
-void write_heatmap_png(const std::filesystem::path& path, const Eigen::MatrixXf& scores,
-                       const heatmap_marks& marks, int scale = 1);
+/// beside it, as PNG.
+void write_heatmap_png(std::ostream& out, const Eigen::MatrixXf& scores, const heatmap_marks& marks,
+                       int scale = 1);
 
 }  // namespace graphbuild

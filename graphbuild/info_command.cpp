@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "inputs.hpp"
 
 namespace graphbuild {
 
@@ -16,13 +17,15 @@ void add_info_command(CLI::App& app) {
     auto opts = std::make_shared<options>();
     auto* cmd = app.add_subcommand(
         "info", "Describe BVH files: joints, end sites, frames, rate, pelvis, length unit");
-    cmd->add_option("files", opts->files, "BVH files")->required();
+    cmd->add_option("files", opts->files, "BVH files, folders searched for .bvh files, or @LIST files")
+        ->required();
     cmd->add_flag("--json", opts->json, "Print a JSON array, one object per file");
     cmd->callback([opts] {
         // Every file is read before anything is printed, so a bad file gives an error and no output.
         nlohmann::ordered_json all = nlohmann::ordered_json::array();
-        for (const auto& file : opts->files) {
-            const motion::clip c = motion::load_bvh(file);
+        for (const auto& path : clip_files(opts->files)) {
+            const std::string file = path.string();
+            const motion::clip c = motion::load_bvh(path);
             const int pelvis = motion::find_pelvis(c);
             nlohmann::ordered_json j;
             j["file"] = file;

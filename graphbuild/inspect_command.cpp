@@ -2,6 +2,7 @@
 #include <iostream>
 #include <motion/graph_io.hpp>
 #include <motion/graph_summary.hpp>
+#include <motion/synthesis.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -70,8 +71,8 @@ void print_summary(const motion::graph_summary& s) {
 
 void add_inspect_command(CLI::App& app) {
     struct options {
-        std::string graph;
-        bool json = false;
+        std::string graph, clips_root;
+        bool json = false, check = false;
     };
     auto opts = std::make_shared<options>();
     auto* cmd = app.add_subcommand("inspect", "What a graph JSON holds: sizes, coverage, components, costs");

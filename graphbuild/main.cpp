@@ -1,14 +1,34 @@
 // graphbuild: motion graphs from BVH clips with a perceptual metric. See docs/cli.md.
+//
+// Exit status: 0 done; 1 bad input (a file, a config, clips that make no graph); 2 bad usage (an
+// option out of range, a missing argument); 3 a bug (an error no input should reach).
 
 #include <iostream>
+#include <motion/files.hpp>
 #include <motion/graph_builder.hpp>
 #include <motion/input_error.hpp>
+#include <motion/limits.hpp>
+#include <motion/settings_error.hpp>
 
 #include "commands.hpp"
 
+#ifndef MOTIONGRAPH_VERSION
+#define MOTIONGRAPH_VERSION "unknown"
+#endif
+
 int main(int argc, char** argv) {
+    motion::remove_temporaries_on_signals();
     CLI::App app{"graphbuild: motion graphs from BVH clips, scored by a perceptual metric"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", "graphbuild " MOTIONGRAPH_VERSION);
+    auto& limits = motion::process_input_limits();
+    std::uint64_t max_file_mb = limits.max_file_bytes >> 20;
+    app.add_option("--max-file-mb", max_file_mb, "Largest input file read, MiB (default 512)")
+        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 24));
+    app.add_option("--max-frames", limits.max_frames,
+                   "Most frames of a clip, as read and after resampling (default 1000000)")
+        ->check(CLI::Range(1, 100'000'000));
+    app.parse_complete_callback([&] { limits.max_file_bytes = max_file_mb << 20; });
     graphbuild::add_info_command(app);
     graphbuild::add_fk_command(app);
     graphbuild::add_matrix_command(app);
@@ -24,8 +44,15 @@ int main(int argc, char** argv) {
     graphbuild::add_fit_command(app);
     try {
         app.parse(argc, argv);
+    } catch (const CLI::Success& e) {
+        return app.exit(e);  // --help, --version
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        std::cerr << "graphbuild: error: " << e.what()
+                  << "\n(graphbuild --help, or graphbuild COMMAND --help)\n";
+        return 2;
+    } catch (const motion::settings_error& e) {
+        std::cerr << "graphbuild: error: " << e.what() << "\n";
+        return 2;
     } catch (const motion::input_error& e) {
         std::cerr << "graphbuild: error: " << e.what() << "\n";
         return 1;
@@ -33,8 +60,8 @@ int main(int argc, char** argv) {
         std::cerr << "graphbuild: error: " << e.what() << "\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "graphbuild: internal error: " << e.what() << "\n";
-        return 2;
+        std::cerr << "graphbuild: internal error (a bug; please report it): " << e.what() << "\n";
+        return 3;
     }
     return 0;
 }

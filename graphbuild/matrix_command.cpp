@@ -1,7 +1,7 @@
 #include <charconv>
 #include <iostream>
-#include <motion/files.hpp>
 #include <motion/bvh.hpp>
+#include <motion/files.hpp>
 #include <motion/minima.hpp>
 #include <motion/scoring.hpp>
 
@@ -44,26 +44,30 @@ void add_matrix_command(CLI::App& app) {
                     "Write the scores as CSV: a line per frame of A, 9 significant digits");
     cmd->add_option("--png", opts->png, "Write a heatmap with the local minima marked");
     cmd->add_option("--radius", opts->radius, "Neighbourhood radius of a local minimum (default 1: 3 x 3)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(1, 1000));
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, 4096));
     cmd->footer("Without --csv or --png the CSV goes to standard output.");
     cmd->callback([opts] {
+        motion::refuse_clobbering({opts->a, opts->b, opts->metric}, {opts->csv, opts->png});
         const motion::metric m = metric_from_option(opts->metric);
         const motion::clip a = motion::load_bvh(opts->a);
         const motion::frame_features fa = motion::make_features(a, m);
         const motion::frame_features fb =
             opts->b.empty() ? fa : motion::make_features(motion::load_bvh(opts->b), m);
+        check_matrix_size(fa, fb);
         const Eigen::MatrixXf scores = motion::score_matrix(fa, fb, {.threads = opts->threads});
-        if (!opts->csv.empty())
-            motion::write_file_atomically(opts->csv, [&](std::ostream& out) { write_csv(out, scores); });
-        if (!opts->png.empty()) {
-            heatmap_marks marks;
+        heatmap_marks marks;
+        if (!opts->png.empty())
             for (const auto& minimum : motion::local_minima(scores, opts->radius))
                 marks.minima.emplace_back(minimum.i, minimum.j);
-            write_heatmap_png(opts->png, scores, marks);
-        }
-        if (opts->csv.empty() && opts->png.empty()) write_csv(std::cout, scores);
+        motion::output_files outputs;
+        if (!opts->png.empty())
+            outputs.add(opts->png, [&](std::ostream& out) { write_heatmap_png(out, scores, marks); });
+        if (!opts->csv.empty() || opts->png.empty())
+            outputs.add(opts->csv.empty() ? "-" : opts->csv,
+                        [&](std::ostream& out) { write_csv(out, scores); });
+        outputs.commit();
     });
 }
 

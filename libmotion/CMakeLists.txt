@@ -10,6 +10,7 @@ add_library(motion
   src/graph_io.cpp
   src/graph_summary.cpp
   src/input_error.cpp
+  src/json_input.cpp
   src/kinematics.cpp
   src/metric.cpp
   src/minima.cpp

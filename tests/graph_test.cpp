@@ -104,6 +104,16 @@ void check_consistent(const motion::graph_build_result& built) {
             CHECK(static_cast<int>(t.curve.size()) >= t.blend_frames);
         }
     }
+    // A bridge scores at or above its pair's threshold, every other transition under it.
+    if (built.report.clips.size() == g.clips.size())
+        for (const auto& t : g.transitions) {
+            const auto self = [&](int c) { return r.clips[c].self_score; };
+            const double threshold = std::max(self(t.candidate.from_clip), self(t.candidate.to_clip));
+            if (!std::isfinite(threshold)) continue;
+            INFO("transition " << t.candidate.from_clip << ":" << t.candidate.from_frame << " -> "
+                               << t.candidate.to_clip << ":" << t.candidate.to_frame);
+            CHECK(t.bridge == (t.candidate.score >= threshold));
+        }
     std::vector<int> out(g.nodes.size(), 0);
     for (const auto& e : g.edges) ++out[e.from];
     CHECK(std::count(out.begin(), out.end(), 0) == 0);
@@ -209,7 +219,7 @@ TEST_CASE("the 68 clips of walks, turns and runs keep every kind of motion, spac
     CHECK(walk_run_bridges >= 2);
 }
 
-TEST_CASE("nodes of one clip are spaced; no spacing keeps more", "[graph][data]") {
+TEST_CASE("nodes of one clip are spaced, and no spacing keeps more", "[graph][data]") {
     const auto clips = mixed_set();
     for (const double spacing : {0.33, 0.6}) {
         INFO("spacing " << spacing);

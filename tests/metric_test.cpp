@@ -79,38 +79,57 @@ TEST_CASE("the measures compute F", "[metric]") {
 TEST_CASE("bad metric configs get an error naming the field", "[metric]") {
     const std::vector<std::pair<std::string, std::string>> cases{
         {R"({"fps": 30, "windw_seconds": 0.3})",
-         "m.json: windw_seconds: unknown field; expected one of fps, window_seconds, length_unit, measure, "
+         "m.json:1:30: windw_seconds: unknown field; expected one of fps, window_seconds, length_unit, "
+         "measure, "
          "terms"},
         {R"({"terms": {"angles": {"coefficient": 1, "wieghts": {}}}})",
-         "m.json: terms.angles.wieghts: unknown field; expected one of coefficient, weights, measure"},
+         "m.json:1:52: terms.angles.wieghts: unknown field; expected one of coefficient, weights, measure"},
         {R"({"terms": {"angle": {}}})",
-         "m.json: terms.angle: unknown field; expected one of angles, positions, velocities"},
+         "m.json:1:21: terms.angle: unknown field; expected one of angles, positions, velocities"},
         {R"({"terms": {"angles": {"weights": {"Head": -1}}}})",
-         "m.json: terms.angles.weights.Head: expected a number >= 0, found -1"},
+         "m.json:1:43: terms.angles.weights.Head: expected a number in [0, 1e+06], found -1"},
         {R"({"terms": {"angles": {"coefficient": -0.5}}})",
-         "m.json: terms.angles.coefficient: expected a number >= 0, found -0.5"},
+         "m.json:1:38: terms.angles.coefficient: expected a number in [0, 1e+06], found -0.5"},
         {R"({"terms": {"angles": {"weights": {"Head": "high"}}}})",
-         "m.json: terms.angles.weights.Head: expected a number, found string \"high\""},
-        {R"({"fps": "30"})", "m.json: fps: expected a number, found string \"30\""},
-        {R"({"fps": 0})", "m.json: fps: expected a number > 0, found 0"},
-        {R"({"window_seconds": -1})", "m.json: window_seconds: expected a number >= 0, found -1"},
+         "m.json:1:43: terms.angles.weights.Head: expected a number, found \"high\""},
+        {R"({"fps": "30"})", "m.json:1:9: fps: expected a number, found \"30\""},
+        {R"({"fps": 0})", "m.json:1:9: fps: expected a number in (0, 1000], found 0"},
+        {R"({"fps": 1e4})", "m.json:1:9: fps: expected a number in (0, 1000], found 10000.0"},
+        {R"({"window_seconds": -1})", "m.json:1:20: window_seconds: expected a number in [0, 10], found -1"},
         {R"({"length_unit": "metres"})",
-         "m.json: length_unit: expected \"auto\" or a number of file units, found \"metres\""},
-        {R"({"measure": {"kind": "sigmoid", "s": 10}})", "m.json: measure.c: missing; expected a number"},
-        {R"({"measure": {"kind": "power"}})", "m.json: measure.n: missing; expected a number"},
-        {R"({"measure": {"kind": "power", "n": 0}})", "m.json: measure.n: expected a number > 0, found 0"},
+         "m.json:1:17: length_unit: expected \"auto\" or a number of file units, found \"metres\""},
+        {R"({"measure": {"kind": "sigmoid", "s": 10}})",
+         "m.json:1:13: measure.c: missing; expected a number"},
+        {R"({"measure": {"kind": "power"}})", "m.json:1:13: measure.n: missing; expected a number"},
+        {R"({"measure": {"kind": "power", "n": 0}})",
+         "m.json:1:36: measure.n: expected a number in (0, 100], found 0"},
         {R"({"measure": {"kind": "cube"}})",
-         "m.json: measure.kind: expected \"square\", \"abs\", \"sigmoid\" or \"power\", found \"cube\""},
-        {R"({"measure": {"kind": "abs", "s": 1}})", "m.json: measure.s: unknown field; expected one of kind"},
+         "m.json:1:22: measure.kind: expected \"square\", \"abs\", \"sigmoid\" or \"power\", found \"cube\""},
+        {R"({"measure": {"kind": "abs", "s": 1}})",
+         "m.json:1:34: measure.s: unknown field; expected one of kind"},
         {R"({"measure": {"s": 1}})",
-         "m.json: measure.kind: missing; expected \"square\", \"abs\", \"sigmoid\" or \"power\""},
+         "m.json:1:13: measure.kind: missing; expected \"square\", \"abs\", \"sigmoid\" or \"power\""},
         {R"({"terms": {"positions": {"measure": {"kind": "sigmoid", "c": 1}}}})",
-         "m.json: terms.positions.measure.s: missing; expected a number"},
-        {R"({"terms": []})", "m.json: terms: expected an object, found array []"},
-        {R"([1, 2])", "m.json: expected an object, found array [1,2]"},
+         "m.json:1:37: terms.positions.measure.s: missing; expected a number"},
+        {R"({"terms": []})", "m.json:1:11: terms: expected an object, found an array"},
+        {R"([1, 2])", "m.json:1:1: expected an object, found an array"},
         {"{\n  \"fps\": 30,\n  \"terms\": {\n}",
          "m.json:4:2: not valid JSON: syntax error while parsing object - unexpected end of input; expected "
          "'}'"},
+        // The one reader's bounds: nesting, duplicate keys, NUL bytes, numbers beyond double and float.
+        {std::string(100, '[') + std::string(100, ']'), "m.json:1:65: nested deeper than 64 levels"},
+        {R"({"fps": 30, "fps": 60})", "m.json:1:13: \"fps\" appears twice in this object"},
+        {std::string("{\"fps\": 30}\0{}", 14), "m.json:1:12: a NUL byte, which JSON text does not hold"},
+        {R"({"fps": 1e400})", "m.json:1:9: the number 1e400 is beyond the range of a double"},
+        {R"({"terms": {"angles": {"weights": {"*": 1e39}}}})",
+         "m.json:1:40: terms.angles.weights.*: expected a number in [0, 1e+06], found 1e+39"},
+        {"{\"fps\": \"\xff\"}",
+         "m.json:1:10: not valid JSON: syntax error while parsing value - invalid string: ill-formed UTF-8 "
+         "byte; "
+         "last read: '\"?'"},
+        {R"({"fps": 30} {})",
+         "m.json:1:13: not valid JSON: syntax error while parsing value - unexpected '{'; "
+         "expected end of input"},
     };
     for (const auto& [text, message] : cases) {
         INFO(text);
@@ -118,7 +137,7 @@ TEST_CASE("bad metric configs get an error naming the field", "[metric]") {
     }
 }
 
-TEST_CASE("weights name joints of the skeleton; unknown names are errors", "[metric][data]") {
+TEST_CASE("weights name joints of the skeleton, and unknown names are errors", "[metric][data]") {
     const auto c =
         motion::load_bvh(test_data::file("walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh"));
     const int pelvis = motion::find_pelvis(c);

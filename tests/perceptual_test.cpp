@@ -44,29 +44,30 @@ TEST_CASE("a votes file reads as documented and bad ones name the trial and fiel
     CHECK(e.trials.size() == 1);
     CHECK(e.trials[0].chosen[1] == "d");
     CHECK(e.trials[0].participant == "p01");
-    CHECK(error_of("[1]") == "v.json: (top): expected an object with \"clips\" and \"trials\"");
+    CHECK(error_of("[1]") == "v.json:1:1: expected an object, found an array");
     CHECK(error_of("{" + clips4 + R"(, "trials": [], "notes": 1})") ==
-          "v.json: notes: unknown field; expected clips or trials");
+          "v.json:1:61: notes: unknown field; expected one of clips, trials");
     CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c"], "chosen": ["a", "b"]}]})") ==
-          "v.json: trials[0].shown: expected 4 clip names");
+          "v.json:1:59: trials[0].shown: expected 4 items, found 3");
     CHECK(
         error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "x"], "chosen": ["a", "b"]}]})") ==
-        "v.json: trials[0].shown: \"x\" is not one of the clips");
+        "v.json:1:75: trials[0].shown[3]: \"x\" is not one of the clips");
     CHECK(
         error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "c"], "chosen": ["a", "b"]}]})") ==
-        "v.json: trials[0].shown: expected four different clips");
+        "v.json:1:59: trials[0].shown: expected four different clips");
     CHECK(
         error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"], "chosen": ["a", "e"]}]})") ==
-        "v.json: trials[0].chosen: 'e' was not shown in this trial");
+        "v.json:1:91: trials[0].chosen: 'e' was not shown in this trial");
     CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"]}]})") ==
-          "v.json: trials[0].chosen: expected 2 clip names");
+          "v.json:1:49: trials[0].chosen: missing; expected 2 clip names");
     CHECK(error_of("{" + clips4 + R"(, "trials": [{"shown": ["a", "b", "c", "d"]}]})", true) == "no error");
     CHECK(error_of("{" + clips4 +
                    R"(, "trials": [{"shown": ["a", "b", "c", "d"], "chosen": ["a", "b"], "who": 1}]})") ==
-          "v.json: trials[0].who: unknown field; expected shown, chosen or participant");
+          "v.json:1:110: trials[0].who: unknown field; expected one of shown, chosen, participant");
 }
 
-TEST_CASE("the table counts pairs shown and chosen; pairs never shown together are missing", "[perceptual]") {
+TEST_CASE("the table counts pairs shown and chosen, and pairs never shown together are missing",
+          "[perceptual]") {
     const auto e = motion::parse_experiment("{" + clips4 + R"(, "trials": [
         {"shown": ["a", "b", "c", "d"], "chosen": ["a", "b"]},
         {"shown": ["a", "b", "c", "d"], "chosen": ["c", "a"]},
@@ -186,8 +187,8 @@ TEST_CASE("fitted to random votes, the cross-validated fit is no better than cha
 TEST_CASE("a fit is the same for a seed whatever the thread count", "[fitting][data]") {
     std::vector<std::string> names;
     const auto clips = walks(motion::default_metric(), &names);
-    const auto votes =
-        motion::simulate_votes(motion::design_trials(names, 400, 8), motion::clip_distance_table(clips), 0.1, 9);
+    const auto votes = motion::simulate_votes(motion::design_trials(names, 400, 8),
+                                              motion::clip_distance_table(clips), 0.1, 9);
     const auto samples = motion::sample_for_fit(clips, motion::make_distance_table(votes));
     motion::fit_options options;
     options.kind = motion::measure_kind::sigmoid;

@@ -5,8 +5,10 @@
 #include <motion/bvh.hpp>
 #include <motion/files.hpp>
 #include <motion/input_error.hpp>
+#include <motion/limits.hpp>
 #include <numbers>
 #include <ostream>
+#include <sstream>
 #include <unordered_map>
 
 #include "euler.hpp"
@@ -107,6 +109,12 @@ int axis_of(channel c) {
 }
 
 /// Parses a finite decimal number (a leading '+' allowed, as some exporters write one).
+std::string shown_number(double value) {
+    std::ostringstream text;
+    text << value;
+    return text.str();
+}
+
 std::optional<double> parse_number(std::string_view word) {
     if (!word.empty() && word.front() == '+') word.remove_prefix(1);
     double value = 0;
@@ -270,8 +278,15 @@ class bvh_parser {
         expect_word("Time:");
         const token time_token = tokens_.next();
         const auto frame_time = parse_number(time_token.text);
-        if (!frame_time || *frame_time <= 0)
-            fail(time_token, "expected a positive frame time in seconds, found " + quoted(time_token.text));
+        const input_limits& limits = process_input_limits();
+        if (!frame_time || *frame_time < limits.min_frame_time || *frame_time > limits.max_frame_time)
+            fail(time_token, "expected a frame time in seconds from " + shown_number(limits.min_frame_time) +
+                                 " to " + shown_number(limits.max_frame_time) + ", found " +
+                                 quoted(time_token.text));
+        if (*count > limits.max_frames)
+            fail(count_token, "Frames: " + std::string(count_token.text) + " is more than " +
+                                  std::to_string(limits.max_frames) +
+                                  ", the limit on frames (--max-frames raises it)");
 
         const int channels = c.skeleton.channel_count();
         // Every value takes at least two bytes (a digit and a separator), so the text bounds the
@@ -340,7 +355,8 @@ class bvh_parser {
 };
 
 void write_number(std::ostream& out, double value) {
-    std::array<char, 64> buffer{};
+    // Six decimals of the largest double take 316 characters.
+    std::array<char, 320> buffer{};
     const auto [end, error] =
         std::to_chars(buffer.data(), buffer.data() + buffer.size(), value, std::chars_format::fixed, 6);
     out.write(buffer.data(), end - buffer.data());

@@ -1,11 +1,25 @@
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <csignal>
+#include <cstring>
 #include <fstream>
+#include <iostream>
+#include <memory>
 #include <motion/files.hpp>
 #include <motion/input_error.hpp>
+#include <motion/limits.hpp>
 #include <random>
-#include <sstream>
 #include <system_error>
 
 namespace motion {
+
+input_limits& process_input_limits() {
+    static input_limits limits;
+    return limits;
+}
 
 std::string read_text_file(const std::filesystem::path& path) {
     std::error_code error;
@@ -13,39 +27,189 @@ std::string read_text_file(const std::filesystem::path& path) {
         throw input_error(path.string(), "is a folder, not a file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw input_error(path.string(), "cannot open file");
-    std::stringstream text;
-    text << in.rdbuf();
+    // Read in pieces, so that a device or a pipe with no end (/dev/zero) stops at the limit
+    // instead of filling memory.
+    const std::uint64_t limit = process_input_limits().max_file_bytes;
+    std::string text;
+    std::array<char, 1 << 16> piece;
+    while (in) {
+        in.read(piece.data(), piece.size());
+        text.append(piece.data(), static_cast<std::size_t>(in.gcount()));
+        if (text.size() > limit)
+            throw input_error(path.string(), "larger than " + std::to_string(limit >> 20) +
+                                                 " MiB, the limit on input files (--max-file-mb raises it)");
+    }
     if (in.bad()) throw input_error(path.string(), "cannot read file");
-    return text.str();
+    return text;
 }
 
-void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(std::ostream&)>& write) {
-    // A random suffix keeps two processes writing the same output from clobbering each other's
-    // temporary file; the rename is atomic on one filesystem.
+namespace {
+
+// Temporary files being written, for the signal handler to remove: fixed slots of plain char
+// arrays, since a handler may only read memory it cannot see being freed.
+constexpr int temporary_slots = 64;
+constexpr std::size_t temporary_length = 4096;
+char temporaries[temporary_slots][temporary_length];
+std::atomic<bool> slot_used[temporary_slots];
+
+/// A temporary file's name registered for removal on a signal while it lives.
+class registered_temporary {
+  public:
+    explicit registered_temporary(const std::filesystem::path& path) {
+        const std::string name = path.string();
+        for (int k = 0; k < temporary_slots && name.size() < temporary_length; ++k) {
+            bool expected = false;
+            if (!slot_used[k].load() && slot_used[k].compare_exchange_strong(expected, true)) {
+                std::memcpy(temporaries[k], name.c_str(), name.size() + 1);
+                slot_ = k;
+                break;
+            }
+        }
+    }
+    ~registered_temporary() {
+        if (slot_ >= 0) slot_used[slot_] = false;
+    }
+    registered_temporary(const registered_temporary&) = delete;
+    registered_temporary& operator=(const registered_temporary&) = delete;
+
+  private:
+    int slot_ = -1;
+};
+
+extern "C" void remove_temporaries_and_reraise(int signal) {
+    for (int k = 0; k < temporary_slots; ++k)
+        if (slot_used[k]) ::unlink(temporaries[k]);
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+}
+
+/// A name beside `path` that no other writer uses: a random suffix, so that two processes
+/// writing the same output do not clobber each other's temporary file.
+std::filesystem::path temporary_beside(const std::filesystem::path& path) {
     std::random_device entropy;
     auto temporary = path;
     temporary += ".tmp" + std::to_string(entropy() % 1000000);
-    auto discard = [&] {
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-    };
-    try {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out) throw input_error(path.string(), "cannot open for writing");
-        write(out);
-        out.flush();
-        if (!out) throw input_error(path.string(), "write failed");
-        out.close();
-        std::error_code error;
-        std::filesystem::rename(temporary, path, error);
-        if (error)
-            throw input_error(path.string(),
-                              "cannot rename the finished file into place: " + error.message());
-    } catch (...) {
-        discard();
-        throw;
+    return temporary;
+}
+
+/// Whether `path` is something to write into rather than replace: a device, a FIFO, a socket.
+bool written_in_place(const std::filesystem::path& path) {
+    std::error_code error;
+    const auto status = std::filesystem::status(path, error);
+    if (error || !std::filesystem::exists(status)) return false;
+    if (std::filesystem::is_directory(status))
+        throw input_error(path.string(), "is a folder, not a file to write");
+    return !std::filesystem::is_regular_file(status);
+}
+
+void write_stream(const std::filesystem::path& path, std::ofstream& out,
+                  const std::function<void(std::ostream&)>& write) {
+    if (!out) throw input_error(path.string(), "cannot open for writing");
+    write(out);
+    out.flush();
+    if (!out) throw input_error(path.string(), "write failed");
+    out.close();
+}
+
+/// A file being written under a temporary name, removed unless committed.
+class staged_file {
+  public:
+    staged_file(std::filesystem::path path, const std::function<void(std::ostream&)>& write)
+        : path_(std::move(path)), in_place_(written_in_place(path_)) {
+        if (in_place_) {
+            std::ofstream out(path_, std::ios::binary);
+            write_stream(path_, out, write);
+            return;
+        }
+        temporary_ = temporary_beside(path_);
+        registration_ = std::make_unique<registered_temporary>(temporary_);
+        std::ofstream out(temporary_, std::ios::binary | std::ios::trunc);
+        try {
+            write_stream(path_, out, write);
+        } catch (...) {
+            discard();
+            throw;
+        }
     }
+    ~staged_file() { discard(); }
+    staged_file(const staged_file&) = delete;
+    staged_file& operator=(const staged_file&) = delete;
+
+    void commit() {
+        if (in_place_ || temporary_.empty()) return;
+        std::error_code error;
+        std::filesystem::rename(temporary_, path_, error);
+        if (error)
+            throw input_error(path_.string(),
+                              "cannot rename the finished file into place: " + error.message());
+        temporary_.clear();
+    }
+
+  private:
+    void discard() {
+        if (temporary_.empty()) return;
+        std::error_code ignored;
+        std::filesystem::remove(temporary_, ignored);
+        temporary_.clear();
+    }
+
+    std::filesystem::path path_;
+    bool in_place_;
+    std::filesystem::path temporary_;
+    std::unique_ptr<registered_temporary> registration_;
+};
+
+}  // namespace
+
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write) {
+    staged_file(path, write).commit();
+}
+
+void output_files::add(std::filesystem::path path, std::function<void(std::ostream&)> write) {
+    outputs_.emplace_back(std::move(path), std::move(write));
+}
+
+void output_files::commit() {
+    std::vector<std::unique_ptr<staged_file>> staged;
+    const std::function<void(std::ostream&)>* to_standard_output = nullptr;
+    for (const auto& [path, write] : outputs_) {
+        if (path == "-")
+            to_standard_output = &write;
+        else
+            staged.push_back(std::make_unique<staged_file>(path, write));
+    }
+    for (auto& file : staged) file->commit();
+    if (to_standard_output) (*to_standard_output)(std::cout);
+    outputs_.clear();
+}
+
+void refuse_clobbering(const std::vector<std::filesystem::path>& inputs,
+                       const std::vector<std::filesystem::path>& outputs) {
+    const auto canonical = [](const std::filesystem::path& p) {
+        std::error_code error;
+        const auto c = std::filesystem::weakly_canonical(p, error);
+        return error ? std::filesystem::absolute(p) : c;
+    };
+    std::vector<std::filesystem::path> seen;
+    for (const auto& input : inputs)
+        if (!input.empty() && input != "-") seen.push_back(canonical(input));
+    const std::size_t input_count = seen.size();
+    for (const auto& output : outputs) {
+        if (output.empty() || output == "-") continue;
+        const auto c = canonical(output);
+        const auto found = std::find(seen.begin(), seen.end(), c);
+        if (found != seen.end())
+            throw input_error(output.string(), static_cast<std::size_t>(found - seen.begin()) < input_count
+                                                   ? "is also an input of this run; it would be overwritten"
+                                                   : "is named twice as an output of this run");
+        seen.push_back(c);
+    }
+}
+
+void remove_temporaries_on_signals() {
+    std::signal(SIGINT, remove_temporaries_and_reraise);
+    std::signal(SIGTERM, remove_temporaries_and_reraise);
 }
 
 }  // namespace motion

@@ -166,6 +166,7 @@ class transition_selection {
                 score_block(a, b, moved.candidate.from_frame, moved.candidate.from_frame + 1,
                             moved.candidate.to_frame, moved.candidate.to_frame + 1)(0, 0);
             moved.ratio = moved.candidate.score / search_->threshold(c.from_clip, c.to_clip);
+            moved.bridge = moved.ratio >= 1;  // a bridge moved under the threshold is a bridge no more
             if (moved.ratio <= (r.bridge ? std::min(limit, merge_slack * r.ratio) : limit) && take(moved))
                 return true;
         }

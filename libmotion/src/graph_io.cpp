@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 #include <motion/files.hpp>
 #include <motion/graph_io.hpp>
 #include <motion/input_error.hpp>
@@ -6,10 +7,14 @@
 #include <ostream>
 #include <sstream>
 
+#include "json_input.hpp"
+#include "metric_reader.hpp"
+
 namespace motion {
 namespace {
 
 using json = nlohmann::ordered_json;
+using detail::json_field;
 
 json frame_ref(int clip, int frame) {
     return {{"clip", clip}, {"frame", frame}};
@@ -24,22 +29,17 @@ json finite_or_null(double value) {
     return std::isfinite(value) ? json(value) : json(nullptr);
 }
 
-template <class Value>
-std::optional<Value> optional_field(const json& object, const char* key) {
-    const json& value = object.at(key);
-    return value.is_null() ? std::nullopt : std::optional<Value>(value.get<Value>());
-}
-
 constexpr const char* rule_names[] = {"relative", "percentile", "absolute"};
 
 std::string rule_name(threshold_rule rule) {
     return rule_names[static_cast<int>(rule)];
 }
 
-threshold_rule rule_named(const std::string& name, const std::string& source) {
+threshold_rule rule_named(const json_field& field) {
+    const std::string name = field.string();
     for (int r = 0; r < 3; ++r)
         if (name == rule_names[r]) return static_cast<threshold_rule>(r);
-    throw input_error(source, "settings.rule: expected \"relative\", \"percentile\" or \"absolute\"");
+    field.fail("expected \"relative\", \"percentile\" or \"absolute\"");
 }
 
 /// A name inside a DOT string: quotes and backslashes escaped.
@@ -124,101 +124,174 @@ json pruning_json(const graph_build_report& r) {
             {"clips_lost", std::move(lost)}};
 }
 
-graph_file read_document(const json& j, const std::string& source) {
+// Bounds on a graph file's contents: far beyond any graph the builder writes.
+constexpr std::int64_t max_count = 100'000'000;
+constexpr std::int64_t max_frame = 100'000'000;
+
+/// Reads one optional member with `read`, or keeps `fallback` when it is absent.
+template <class Value, class Read>
+Value member_or(const json_field& object, const char* key, Value fallback, const Read& read) {
+    return object.has(key) ? read(object.member(key)) : fallback;
+}
+
+int count_of(const json_field& f) {
+    return static_cast<int>(f.integer(0, max_count));
+}
+
+double non_negative(const json_field& f) {
+    return f.number(0, std::numeric_limits<double>::infinity());
+}
+
+graph_file read_document(const json_field& root, const std::string& source) {
     graph_file file;
     auto& g = file.graph;
-    if (j.at("format") != "motiongraph-graph/1")
-        throw input_error(source, "format: expected \"motiongraph-graph/1\"");
-    g.scoring_metric = parse_metric(j.at("metric").dump(), source + " (metric)");
-    for (const auto& c : j.at("clips"))
-        g.clips.push_back({c.at("name"), c.at("source"), c.at("frames"), c.at("frame_time")});
+    root.allow_only(
+        {"format", "metric", "clips", "settings", "report", "nodes", "edges", "transitions", "pruning"});
+    const json_field format = root.member("format");
+    if (format.string() != "motiongraph-graph/1") format.fail("expected \"motiongraph-graph/1\"");
+    g.scoring_metric = detail::read_metric(root.member("metric"), source);
+    for (const auto& c : root.member("clips").items(0, max_count)) {
+        c.allow_only({"name", "source", "frames", "frame_time"});
+        g.clips.push_back({c.member("name").string(), c.member("source").string(),
+                           static_cast<int>(c.member("frames").integer(1, max_frame)),
+                           c.member("frame_time").number(0, 60, true)});
+    }
 
     // Fields after minima_found came with coverage and spacing; a graph written before them
     // reads with the settings it was built with (a percentile or absolute threshold, no spacing).
-    const json& s = j.at("settings");
+    const json_field s = root.member("settings");
+    s.allow_only({"threshold", "percentile", "radius", "slope_limit", "cap_per_pair", "pairs_scored",
+                  "minima_found", "rule", "relative_threshold", "blend_seconds", "node_spacing_seconds",
+                  "bridges", "bridge_blend_seconds", "bridge_limit", "bridges_per_island", "island_seconds",
+                  "min_coverage"});
     auto& settings = file.settings;
     auto& report = file.report;
-    report.largest_threshold = s.at("threshold");
-    const bool has_percentile = !s.at("percentile").is_null();
-    settings.rule = rule_named(s.value("rule", has_percentile ? "percentile" : "absolute"), source);
-    if (settings.rule == threshold_rule::percentile) settings.percentile = s.at("percentile");
-    if (settings.rule == threshold_rule::relative) settings.relative_threshold = s.at("relative_threshold");
+    report.largest_threshold = non_negative(s.member("threshold"));
+    const bool has_percentile = !s.member("percentile").is_null();
+    const json_field rule = s.has("rule") ? s.member("rule") : s.member("percentile");
+    settings.rule = s.has("rule")    ? rule_named(rule)
+                    : has_percentile ? threshold_rule::percentile
+                                     : threshold_rule::absolute;
+    if (settings.rule == threshold_rule::percentile)
+        settings.percentile = s.member("percentile").number(0, 100, true);
+    if (settings.rule == threshold_rule::relative)
+        settings.relative_threshold = non_negative(s.member("relative_threshold"));
     if (settings.rule == threshold_rule::absolute) settings.threshold = report.largest_threshold;
-    settings.radius = s.at("radius");
-    settings.slope_limit = s.at("slope_limit");
-    settings.cap_per_pair = optional_field<int>(s, "cap_per_pair");
-    report.pairs_scored = s.at("pairs_scored");
-    report.minima_found = s.at("minima_found");
-    settings.blend_seconds = s.value("blend_seconds", settings.blend_seconds);
-    settings.node_spacing_seconds = s.value("node_spacing_seconds", 0.0);
-    settings.bridges = s.value("bridges", false);
-    settings.bridge_blend_seconds = s.value("bridge_blend_seconds", settings.bridge_blend_seconds);
-    settings.bridge_limit = s.value("bridge_limit", settings.bridge_limit);
-    settings.bridges_per_island = s.value("bridges_per_island", settings.bridges_per_island);
-    settings.island_seconds =
-        s.contains("island_seconds") ? optional_field<double>(s, "island_seconds") : std::nullopt;
-    settings.min_coverage = s.value("min_coverage", 0.0);
+    settings.radius = static_cast<int>(s.member("radius").integer(1, 1000));
+    settings.slope_limit = static_cast<int>(s.member("slope_limit").integer(1, 1000));
+    if (!s.member("cap_per_pair").is_null())
+        settings.cap_per_pair = static_cast<int>(s.member("cap_per_pair").integer(1, max_count));
+    report.pairs_scored = static_cast<std::uint64_t>(s.member("pairs_scored").integer(0, INT64_MAX));
+    report.minima_found = static_cast<std::uint64_t>(s.member("minima_found").integer(0, INT64_MAX));
+    const auto seconds = [](const json_field& f) { return f.number(0, 60); };
+    settings.blend_seconds = member_or(s, "blend_seconds", settings.blend_seconds, seconds);
+    settings.node_spacing_seconds = member_or(s, "node_spacing_seconds", 0.0, seconds);
+    settings.bridges = member_or(s, "bridges", false, [](const json_field& f) { return f.boolean(); });
+    settings.bridge_blend_seconds =
+        member_or(s, "bridge_blend_seconds", settings.bridge_blend_seconds, seconds);
+    settings.bridge_limit = member_or(s, "bridge_limit", settings.bridge_limit, non_negative);
+    settings.bridges_per_island = member_or(s, "bridges_per_island", settings.bridges_per_island, count_of);
+    if (s.has("island_seconds") && !s.member("island_seconds").is_null())
+        settings.island_seconds = non_negative(s.member("island_seconds"));
+    settings.min_coverage =
+        member_or(s, "min_coverage", 0.0, [](const json_field& f) { return f.number(0, 100); });
 
-    if (j.contains("report")) {
-        const json& r = j.at("report");
-        report.candidates = r.at("candidates");
-        report.spaced = r.at("spaced");
-        report.bridges = r.at("bridges");
-        for (const auto& c : r.at("clips"))
+    if (root.has("report")) {
+        const json_field r = root.member("report");
+        r.allow_only(
+            {"candidates", "spaced", "bridges", "clips_kept", "clip_coverage", "frame_coverage", "clips"});
+        report.candidates = static_cast<std::uint64_t>(count_of(r.member("candidates")));
+        report.spaced = static_cast<std::uint64_t>(count_of(r.member("spaced")));
+        report.bridges = count_of(r.member("bridges"));
+        for (const auto& c : r.member("clips").items(0, max_count)) {
+            c.allow_only({"name", "self_score", "frames", "frames_kept", "frames_lost", "transitions_out",
+                          "transitions_in"});
+            const json_field self = c.member("self_score");
             report.clips.push_back(
-                {c.at("name"), c.at("self_score").is_null() ? std::nan("") : c.at("self_score").get<double>(),
-                 c.at("frames"), c.at("frames_kept"), c.at("transitions_out"), c.at("transitions_in")});
+                {c.member("name").string(), self.is_null() ? std::nan("") : non_negative(self),
+                 c.member("frames").integer(0, max_frame), c.member("frames_kept").integer(0, max_frame),
+                 count_of(c.member("transitions_out")), count_of(c.member("transitions_in"))});
+        }
     }
-    const json& p = j.at("pruning");
-    report.pruning = {
-        p.at("components"),       p.value("components_kept", 1), p.at("nodes_kept"),  p.at("nodes_lost"),
-        p.at("transitions_kept"), p.at("transitions_lost"),      p.at("frames_kept"), p.at("frames_lost")};
+    const json_field p = root.member("pruning");
+    p.allow_only({"rule", "components", "nodes_kept", "nodes_lost", "transitions_kept", "transitions_lost",
+                  "frames_kept", "frames_lost", "components_kept", "clips_lost"});
+    report.pruning = {count_of(p.member("components")),
+                      member_or(p, "components_kept", 1, count_of),
+                      count_of(p.member("nodes_kept")),
+                      count_of(p.member("nodes_lost")),
+                      count_of(p.member("transitions_kept")),
+                      count_of(p.member("transitions_lost")),
+                      p.member("frames_kept").integer(0, INT64_MAX),
+                      p.member("frames_lost").integer(0, INT64_MAX)};
 
-    for (const auto& n : j.at("nodes")) g.nodes.push_back({n.at("clip"), n.at("frame")});
-    for (const auto& e : j.at("edges")) {
-        const std::string kind = e.at("kind");
-        if (kind != "clip" && kind != "transition")
-            throw input_error(source, "edges: kind: expected \"clip\" or \"transition\"");
-        g.edges.push_back({e.at("from"), e.at("to"), kind == "clip" ? edge_kind::clip : edge_kind::transition,
-                           e.at("cost"), e.value("transition", -1)});
+    const auto clip_index = [&](const json_field& f) {
+        return static_cast<int>(f.integer(0, static_cast<std::int64_t>(g.clips.size()) - 1));
+    };
+    const auto frame_of = [&](const json_field& f, int clip) {
+        return static_cast<int>(f.integer(0, g.clips[clip].frames - 1));
+    };
+    const auto nodes = root.member("nodes").items(0, max_count);
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+        nodes[n].allow_only({"id", "clip", "frame"});
+        const json_field id = nodes[n].member("id");
+        if (id.integer(0, max_count) != static_cast<std::int64_t>(n))
+            id.fail("expected " + std::to_string(n) + ", the node's index");
+        const int clip = clip_index(nodes[n].member("clip"));
+        g.nodes.push_back({clip, frame_of(nodes[n].member("frame"), clip)});
     }
-    for (const auto& t : j.at("transitions")) {
+    const auto transitions = root.member("transitions").items(0, max_count);
+    for (const auto& e : root.member("edges").items(0, max_count)) {
+        e.allow_only({"from", "to", "kind", "cost", "frames", "transition"});
+        const json_field kind = e.member("kind");
+        const std::string name = kind.string();
+        if (name != "clip" && name != "transition") kind.fail("expected \"clip\" or \"transition\"");
+        const auto node = [&](const char* key) {
+            return static_cast<int>(e.member(key).integer(0, static_cast<std::int64_t>(g.nodes.size()) - 1));
+        };
+        graph_edge edge{node("from"), node("to"), name == "clip" ? edge_kind::clip : edge_kind::transition,
+                        non_negative(e.member("cost"))};
+        if (edge.kind == edge_kind::transition)
+            edge.transition = static_cast<int>(
+                e.member("transition").integer(0, static_cast<std::int64_t>(transitions.size()) - 1));
+        g.edges.push_back(edge);
+    }
+    for (const auto& t : transitions) {
+        t.allow_only({"from", "to", "cost", "curve_cost", "alignment", "blend_frames", "leave_frame",
+                      "arrive_frame", "bridge", "curve"});
         graph_transition gt;
-        gt.candidate = {t.at("from").at("clip"), t.at("from").at("frame"), t.at("to").at("clip"),
-                        t.at("to").at("frame"), t.at("cost")};
-        gt.alignment = {t.at("alignment").at("theta"), t.at("alignment").at("x0"),
-                        t.at("alignment").at("z0")};
-        gt.blend_frames = t.at("blend_frames");
-        gt.curve_cost = t.at("curve_cost");
-        gt.bridge = t.value("bridge", false);
-        for (const auto& step : t.at("curve")) gt.curve.emplace_back(step.at(0), step.at(1));
-        if (gt.curve.empty()) throw input_error(source, "transitions: a curve is empty");
+        const auto end = [&](const char* key, int& clip, int& frame) {
+            const json_field f = t.member(key);
+            f.allow_only({"clip", "frame"});
+            clip = clip_index(f.member("clip"));
+            frame = frame_of(f.member("frame"), clip);
+        };
+        end("from", gt.candidate.from_clip, gt.candidate.from_frame);
+        end("to", gt.candidate.to_clip, gt.candidate.to_frame);
+        gt.candidate.score =
+            static_cast<float>(t.member("cost").single(0, std::numeric_limits<double>::infinity()));
+        const json_field alignment = t.member("alignment");
+        alignment.allow_only({"theta", "x0", "z0"});
+        gt.alignment = {alignment.member("theta").number(-4, 4), alignment.member("x0").number(-1e12, 1e12),
+                        alignment.member("z0").number(-1e12, 1e12)};
+        gt.blend_frames = static_cast<int>(t.member("blend_frames").integer(1, max_frame));
+        gt.curve_cost = non_negative(t.member("curve_cost"));
+        gt.bridge = member_or(t, "bridge", false, [](const json_field& f) { return f.boolean(); });
+        for (const auto& step : t.member("curve").items(1, max_frame)) {
+            const auto pair = step.items(2, 2);
+            gt.curve.emplace_back(frame_of(pair[0], gt.candidate.from_clip),
+                                  frame_of(pair[1], gt.candidate.to_clip));
+        }
+        const auto frame_field = [&](const char* key, int expected) {
+            const json_field f = t.member(key);
+            if (f.integer(0, max_frame) != expected)
+                f.fail("expected " + std::to_string(expected) + ", where the curve says");
+        };
+        frame_field("leave_frame", gt.leave_frame());
+        frame_field("arrive_frame", gt.arrive_frame());
         g.transitions.push_back(std::move(gt));
     }
     return file;
-}
-
-/// The ids must point where they say, so that a walk never reads out of range.
-void check_references(const motion_graph& g, const std::string& source) {
-    const auto nodes = static_cast<int>(g.nodes.size());
-    const auto clips = static_cast<int>(g.clips.size());
-    for (const auto& n : g.nodes)
-        if (n.clip < 0 || n.clip >= clips || n.frame < 0 || n.frame >= g.clips[n.clip].frames)
-            throw input_error(source, "nodes: a node is outside its clip");
-    for (const auto& e : g.edges)
-        if (e.from < 0 || e.from >= nodes || e.to < 0 || e.to >= nodes ||
-            (e.kind == edge_kind::transition &&
-             (e.transition < 0 || e.transition >= static_cast<int>(g.transitions.size()))))
-            throw input_error(source, "edges: an edge refers to a missing node or transition");
-    for (const auto& t : g.transitions) {
-        if (t.candidate.from_clip < 0 || t.candidate.from_clip >= clips || t.candidate.to_clip < 0 ||
-            t.candidate.to_clip >= clips)
-            throw input_error(source, "transitions: a transition refers to a missing clip");
-        for (const auto& [a, b] : t.curve)
-            if (a < 0 || a >= g.clips[t.candidate.from_clip].frames || b < 0 ||
-                b >= g.clips[t.candidate.to_clip].frames)
-                throw input_error(source, "transitions: a curve leaves its clips");
-    }
 }
 
 }  // namespace
@@ -279,17 +352,28 @@ std::string graph_json(const graph_file& file) {
 }
 
 void save_graph_json(const graph_file& file, const std::filesystem::path& path) {
-    write_file_atomically(path, [&](std::ostream& out) { write_graph_json(file, out); });
+    graph_file stored = file;
+    stored.graph.clips = sources_relative_to(file.graph.clips, path);
+    write_file_atomically(path, [&](std::ostream& out) { write_graph_json(stored, out); });
+}
+
+std::vector<graph_clip> sources_relative_to(std::vector<graph_clip> clips,
+                                            const std::filesystem::path& graph_path) {
+    std::error_code error;
+    const auto folder = std::filesystem::absolute(graph_path, error).parent_path();
+    for (auto& c : clips) {
+        if (c.source.empty()) continue;
+        const auto relative =
+            std::filesystem::relative(std::filesystem::absolute(c.source, error), folder, error);
+        if (!error && !relative.empty()) c.source = relative.generic_string();
+    }
+    return clips;
 }
 
 graph_file parse_graph_json(std::string_view text, const std::string& source) {
-    graph_file file;
-    try {
-        file = read_document(json::parse(text), source);
-    } catch (const nlohmann::json::exception& e) {
-        throw input_error(source, std::string("not a graph JSON: ") + e.what());
-    }
-    check_references(file.graph, source);
+    const detail::json_document document(text, source);
+    graph_file file = read_document(json_field(document), source);
+    check_graph(file.graph, source);
     return file;
 }
 

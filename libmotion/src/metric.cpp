@@ -4,117 +4,65 @@
 #include <motion/input_error.hpp>
 #include <motion/metric.hpp>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
+
+#include "json_input.hpp"
+#include "metric_reader.hpp"
 
 namespace motion {
 namespace {
 
 using json = nlohmann::ordered_json;
+using detail::json_field;
 
 constexpr std::array<term_kind, 3> all_terms{term_kind::angles, term_kind::positions, term_kind::velocities};
 
-/// Reads one JSON object with a fixed set of fields, naming the field in every error.
-class field_reader {
-  public:
-    field_reader(const json& object, std::string path, const std::string& source)
-        : object_(object), path_(std::move(path)), source_(source) {
-        if (!object_.is_object()) fail(path_, "expected an object, found " + type_of(object_));
-    }
+// What the metric's numbers may be: the scorer works in float, and rates, windows and units far
+// outside these would only make a run take hours (docs/metric.md).
+constexpr double largest_fps = 1000;
+constexpr double longest_window = 10;  // seconds
+constexpr double largest_weight = 1e6;
 
-    /// Every field of the object must be one of `known`.
-    void allow_only(std::initializer_list<std::string_view> known) const {
-        for (const auto& [key, value] : object_.items()) {
-            if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-            std::string expected;
-            for (const auto name : known) expected += (expected.empty() ? "" : ", ") + std::string(name);
-            fail(field(key), "unknown field; expected one of " + expected);
-        }
-    }
-    bool has(const std::string& key) const { return object_.contains(key); }
-    const json& at(const std::string& key) const { return object_.at(key); }
-    std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-    double number(const std::string& key, double low, bool low_inclusive) const {
-        if (!has(key)) fail(field(key), "missing; expected a number");
-        return number_value(object_.at(key), field(key), low, low_inclusive);
-    }
-    double number_or(const std::string& key, double fallback, double low, bool low_inclusive) const {
-        return has(key) ? number(key, low, low_inclusive) : fallback;
-    }
-    double number_value(const json& value, const std::string& where, double low, bool low_inclusive) const {
-        if (!value.is_number()) fail(where, "expected a number, found " + type_of(value));
-        const double x = value.get<double>();
-        if (!std::isfinite(x) || x < low || (!low_inclusive && x == low))
-            fail(where, std::string("expected a number ") + (low_inclusive ? ">= " : "> ") + format(low) +
-                            ", found " + value.dump());
-        return x;
-    }
-
-    [[noreturn]] void fail(const std::string& where, const std::string& message) const {
-        throw input_error(source_, where.empty() ? message : where + ": " + message);
-    }
-
-  private:
-    static std::string type_of(const json& value) {
-        return value.is_null() ? "null" : std::string(value.type_name()) + " " + value.dump();
-    }
-    static std::string format(double x) {
-        std::ostringstream out;
-        out << x;
-        return out.str();
-    }
-
-    const json& object_;
-    std::string path_;
-    const std::string& source_;
-};
-
-measure parse_measure(const json& value, const std::string& path, const std::string& source) {
-    const field_reader r(value, path, source);
-    if (!r.has("kind"))
-        r.fail(r.field("kind"), "missing; expected \"square\", \"abs\", \"sigmoid\" or \"power\"");
-    const json& kind = r.at("kind");
-    const auto named = kind.is_string() ? measure_kind_named(kind.get<std::string>()) : std::nullopt;
+measure parse_measure(const json_field& field) {
+    const json_field kind = field.member("kind", "\"square\", \"abs\", \"sigmoid\" or \"power\"");
+    const auto named =
+        kind.value().is_string() ? measure_kind_named(kind.value().get<std::string>()) : std::nullopt;
     if (!named)
-        r.fail(r.field("kind"),
-               "expected \"square\", \"abs\", \"sigmoid\" or \"power\", found " + kind.dump());
+        kind.fail("expected \"square\", \"abs\", \"sigmoid\" or \"power\", found " +
+                  detail::shown(kind.value()));
     measure m;
     m.kind = *named;
     switch (m.kind) {
         case measure_kind::square:
         case measure_kind::abs:
-            r.allow_only({"kind"});
+            field.allow_only({"kind"});
             break;
         case measure_kind::sigmoid:
-            r.allow_only({"kind", "s", "c"});
-            m.s = r.number("s", 0, false);
-            m.c = r.number("c", -std::numeric_limits<double>::infinity(), true);
+            field.allow_only({"kind", "s", "c"});
+            m.s = field.member("s", "a number").number(0, 1e4, true);
+            m.c = field.member("c", "a number").number(-1e4, 1e4);
             break;
         case measure_kind::power:
-            r.allow_only({"kind", "n"});
-            m.n = r.number("n", 0, false);
+            field.allow_only({"kind", "n"});
+            m.n = field.member("n", "a number").number(0, 100, true);
             break;
     }
     return m;
 }
 
-metric_term parse_term(const json& value, const std::string& path, const std::string& source) {
-    const field_reader r(value, path, source);
-    r.allow_only({"coefficient", "weights", "measure"});
+metric_term parse_term(const json_field& field) {
+    field.allow_only({"coefficient", "weights", "measure"});
     metric_term t;
-    t.coefficient = r.number_or("coefficient", 1.0, 0, true);
-    if (r.has("weights")) {
-        const field_reader w(r.at("weights"), r.field("weights"), source);
-        for (const auto& [name, weight] : r.at("weights").items()) {
-            const double x = w.number_value(weight, w.field(name), 0, true);
+    t.coefficient = field.has("coefficient") ? field.member("coefficient").single(0, largest_weight) : 1.0;
+    if (field.has("weights"))
+        for (const auto& [name, weight] : field.member("weights").members()) {
+            const double x = weight.single(0, largest_weight);
             if (name == "*")
                 t.default_weight = x;
             else
                 t.weights[name] = x;
         }
-    }
-    if (r.has("measure")) t.measure = parse_measure(r.at("measure"), r.field("measure"), source);
+    if (field.has("measure")) t.measure = parse_measure(field.member("measure"));
     return t;
 }
 
@@ -187,46 +135,42 @@ metric default_metric() {
     return metric{};
 }
 
-metric parse_metric(std::string_view json_text, std::string source) {
-    json root;
-    try {
-        root = json::parse(json_text);
-    } catch (const json::parse_error& e) {
-        // nlohmann's message reads "[json.exception.parse_error.101] parse error at line L, column C: why".
-        static const std::regex located(R"(at line (\d+), column (\d+): (.*))");
-        std::cmatch match;
-        if (std::regex_search(e.what(), match, located))
-            throw input_error(source, std::stoi(match[1]), std::stoi(match[2]),
-                              "not valid JSON: " + match[3].str());
-        throw input_error(source, std::string("not valid JSON: ") + e.what());
-    }
+metric detail::read_metric(const json_field& root, std::string source) {
     metric m;
-    m.source = source;
-    const field_reader r(root, "", source);
-    r.allow_only({"fps", "window_seconds", "length_unit", "measure", "terms"});
-    if (r.has("fps")) m.fps = r.at("fps").is_null() ? std::nullopt : std::optional(r.number("fps", 0, false));
-    m.window_seconds = r.number_or("window_seconds", m.window_seconds, 0, true);
-    if (r.has("length_unit")) {
-        const json& unit = r.at("length_unit");
-        if (unit.is_string() && unit.get<std::string>() == "auto")
-            m.length_unit.reset();
-        else if (unit.is_number())
-            m.length_unit = r.number("length_unit", 0, false);
-        else
-            r.fail("length_unit", "expected \"auto\" or a number of file units, found " + unit.dump());
+    m.source = std::move(source);
+    root.allow_only({"fps", "window_seconds", "length_unit", "measure", "terms"});
+    if (root.has("fps")) {
+        const json_field fps = root.member("fps");
+        m.fps = fps.is_null() ? std::nullopt : std::optional(fps.number(0, largest_fps, true));
     }
-    if (r.has("measure")) m.measure = parse_measure(r.at("measure"), "measure", source);
-    if (r.has("terms")) {
-        const field_reader terms(r.at("terms"), "terms", source);
+    if (root.has("window_seconds"))
+        m.window_seconds = root.member("window_seconds").number(0, longest_window);
+    if (root.has("length_unit")) {
+        const json_field unit = root.member("length_unit");
+        if (unit.value().is_string() && unit.value().get<std::string>() == "auto")
+            m.length_unit.reset();
+        else if (unit.value().is_number())
+            m.length_unit = unit.single(0, 1e9, true);
+        else
+            unit.fail("expected \"auto\" or a number of file units, found " + detail::shown(unit.value()));
+    }
+    if (root.has("measure")) m.measure = parse_measure(root.member("measure"));
+    if (root.has("terms")) {
+        const json_field terms = root.member("terms");
         terms.allow_only({"angles", "positions", "velocities"});
         for (const term_kind kind : all_terms) {
             const std::string name(term_name(kind));
             // A term left out has coefficient 0.
-            m.term(kind) = terms.has(name) ? parse_term(terms.at(name), terms.field(name), source)
-                                           : metric_term::with_coefficient(0.0);
+            m.term(kind) =
+                terms.has(name) ? parse_term(terms.member(name)) : metric_term::with_coefficient(0.0);
         }
     }
     return m;
+}
+
+metric parse_metric(std::string_view json_text, std::string source) {
+    const detail::json_document document(json_text, source);
+    return detail::read_metric(json_field(document), std::move(source));
 }
 
 metric load_metric(const std::filesystem::path& path) {

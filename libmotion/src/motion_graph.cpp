@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/strong_components.hpp>
+#include <motion/input_error.hpp>
 #include <motion/motion_graph.hpp>
 #include <tuple>
 
@@ -48,6 +49,63 @@ motion_graph assemble_graph(metric scoring_metric, std::vector<graph_clip> clips
     g.clips = std::move(clips);
     g.transitions = std::move(transitions);
     return g;
+}
+
+void check_graph(const motion_graph& g, const std::string& source) {
+    const auto fail = [&](const std::string& where, std::size_t index, const std::string& message) {
+        throw input_error(source, where + "[" + std::to_string(index) + "]: " + message);
+    };
+    const auto clips = g.clips.size(), nodes = g.nodes.size(), transitions = g.transitions.size();
+    for (std::size_t c = 0; c < clips; ++c)
+        if (g.clips[c].frames < 1 || !(g.clips[c].frame_time > 0))
+            fail("clips", c, "a clip needs frames and a frame time");
+    const auto in_clip = [&](int clip, int frame) {
+        return clip >= 0 && static_cast<std::size_t>(clip) < clips && frame >= 0 &&
+               frame < g.clips[clip].frames;
+    };
+    for (std::size_t n = 0; n < nodes; ++n) {
+        const auto& node = g.nodes[n];
+        if (!in_clip(node.clip, node.frame)) fail("nodes", n, "outside the clips");
+        if (n > 0 && std::tie(g.nodes[n - 1].clip, g.nodes[n - 1].frame) >= std::tie(node.clip, node.frame))
+            fail("nodes", n, "not after the node before it (by clip, then frame)");
+    }
+    for (std::size_t t = 0; t < transitions; ++t) {
+        const auto& tr = g.transitions[t];
+        const auto& c = tr.candidate;
+        if (!in_clip(c.from_clip, c.from_frame) || !in_clip(c.to_clip, c.to_frame))
+            fail("transitions", t, "its centre pair is outside the clips");
+        if (tr.curve.empty()) fail("transitions", t, "an empty curve");
+        for (std::size_t s = 0; s < tr.curve.size(); ++s) {
+            const auto [a, b] = tr.curve[s];
+            if (!in_clip(c.from_clip, a) || !in_clip(c.to_clip, b))
+                fail("transitions", t, "its curve leaves the clips");
+            if (s == 0) continue;
+            const int da = a - tr.curve[s - 1].first, db = b - tr.curve[s - 1].second;
+            if (da < 0 || db < 0 || da > 1 || db > 1 || da + db == 0)
+                fail("transitions", t, "its curve steps by other than one frame of either clip or both");
+        }
+        if (!in_clip(c.to_clip, tr.arrive_frame()))
+            fail("transitions", t, "it arrives after the target's last frame");
+    }
+    for (std::size_t e = 0; e < g.edges.size(); ++e) {
+        const auto& edge = g.edges[e];
+        if (edge.from < 0 || static_cast<std::size_t>(edge.from) >= nodes || edge.to < 0 ||
+            static_cast<std::size_t>(edge.to) >= nodes)
+            fail("edges", e, "a node that is not there");
+        const auto& from = g.nodes[edge.from];
+        const auto& to = g.nodes[edge.to];
+        if (edge.kind == edge_kind::clip) {
+            if (edge.to != edge.from + 1 || from.clip != to.clip)
+                fail("edges", e, "a clip edge must join a node to the next node of its clip");
+            continue;
+        }
+        if (edge.transition < 0 || static_cast<std::size_t>(edge.transition) >= transitions)
+            fail("edges", e, "a transition that is not there");
+        const auto& tr = g.transitions[edge.transition];
+        if (from.clip != tr.candidate.from_clip || from.frame != tr.leave_frame() ||
+            to.clip != tr.candidate.to_clip || to.frame != tr.arrive_frame())
+            fail("edges", e, "its nodes are not where its transition leaves and arrives");
+    }
 }
 
 graph_components strong_components(const motion_graph& graph) {

@@ -9,7 +9,9 @@
 namespace motion {
 
 int thread_count(int threads) {
-    return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    // More threads than a few per core only cost memory and switching.
+    return threads > 0 ? std::min(threads, 4 * cores) : cores;
 }
 
 void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {

@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 
+#include "json_input.hpp"
 #include "random.hpp"
 
 namespace motion {
@@ -16,67 +17,49 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
+/// Bounds on an experiment's size: far beyond any study, small enough to read in a moment.
+constexpr std::size_t max_clips = 10000;
+constexpr std::size_t max_trials = 1000000;
+
 /// The six pairs of four shown clips, as index pairs into `shown`.
 constexpr std::array<std::pair<int, int>, 6> pairs_of_four{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
 
 }  // namespace
 
 experiment parse_experiment(std::string_view json_text, std::string source, bool plan) {
+    const detail::json_document document(json_text, std::move(source));
+    const detail::json_field root(document);
+    root.allow_only({"clips", "trials"});
     experiment e;
-    json root;
-    try {
-        root = json::parse(json_text);
-    } catch (const json::parse_error& error) {
-        throw input_error(source, std::string("not valid JSON: ") + error.what());
-    }
-    const auto fail = [&](const std::string& where, const std::string& message) {
-        throw input_error(source, where + ": " + message);
-    };
-    if (!root.is_object()) fail("(top)", "expected an object with \"clips\" and \"trials\"");
-    for (const auto& [key, value] : root.items())
-        if (key != "clips" && key != "trials") fail(key, "unknown field; expected clips or trials");
-    if (!root.contains("clips") || !root["clips"].is_array())
-        fail("clips", "missing; expected an array of clip names");
-    if (!root.contains("trials") || !root["trials"].is_array())
-        fail("trials", "missing; expected an array of trials");
     std::set<std::string> names;
-    for (const auto& name : root["clips"]) {
-        if (!name.is_string()) fail("clips", "expected clip names (strings), found " + name.dump());
-        if (!names.insert(name.get<std::string>()).second)
-            fail("clips", "'" + name.get<std::string>() + "' is listed twice");
-        e.clips.push_back(name);
+    for (const auto& name : root.member("clips").items(4, max_clips)) {
+        const std::string clip = name.string();
+        if (!names.insert(clip).second) name.fail("'" + clip + "' is listed twice");
+        e.clips.push_back(clip);
     }
-    int index = 0;
-    for (const auto& t : root["trials"]) {
-        const std::string where = "trials[" + std::to_string(index++) + "]";
-        if (!t.is_object()) fail(where, "expected an object");
-        for (const auto& [key, value] : t.items())
-            if (key != "shown" && key != "chosen" && key != "participant")
-                fail(where + "." + key, "unknown field; expected shown, chosen or participant");
+    for (const auto& t : root.member("trials").items(0, max_trials)) {
+        t.allow_only({"shown", "chosen", "participant"});
         trial out;
-        const auto read_names = [&](const char* key, std::size_t count, auto& into) {
-            if (!t.contains(key) || !t[key].is_array() || t[key].size() != count)
-                fail(where + "." + key, "expected " + std::to_string(count) + " clip names");
-            for (std::size_t n = 0; n < count; ++n) {
-                if (!t[key][n].is_string() || !names.count(t[key][n].get<std::string>()))
-                    fail(where + "." + key, t[key][n].dump() + " is not one of the clips");
-                into[n] = t[key][n].get<std::string>();
+        const auto read_names = [&](const char* key, auto& into) {
+            const auto items =
+                t.member(key, std::to_string(into.size()) + " clip names").items(into.size(), into.size());
+            for (std::size_t n = 0; n < into.size(); ++n) {
+                into[n] = items[n].string();
+                if (!names.contains(into[n]))
+                    items[n].fail(detail::shown(items[n].value()) + " is not one of the clips");
             }
         };
-        read_names("shown", 4, out.shown);
+        read_names("shown", out.shown);
         if (std::set<std::string>(out.shown.begin(), out.shown.end()).size() != 4)
-            fail(where + ".shown", "expected four different clips");
-        if (!plan || t.contains("chosen")) {
-            read_names("chosen", 2, out.chosen);
+            t.member("shown").fail("expected four different clips");
+        if (!plan || t.has("chosen")) {
+            read_names("chosen", out.chosen);
             for (const auto& c : out.chosen)
                 if (std::find(out.shown.begin(), out.shown.end(), c) == out.shown.end())
-                    fail(where + ".chosen", "'" + c + "' was not shown in this trial");
-            if (out.chosen[0] == out.chosen[1]) fail(where + ".chosen", "expected two different clips");
+                    t.member("chosen").fail("'" + c + "' was not shown in this trial");
+            if (out.chosen[0] == out.chosen[1]) t.member("chosen").fail("expected two different clips");
         }
-        if (t.contains("participant")) {
-            if (!t["participant"].is_string()) fail(where + ".participant", "expected a string");
-            out.participant = t["participant"];
-        }
+        if (t.has("participant")) out.participant = t.member("participant").string();
         e.trials.push_back(std::move(out));
     }
     return e;

@@ -1,5 +1,6 @@
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>
+#include <motion/resample.hpp>
 #include <motion/scoring.hpp>
 #include <mutex>
 #include <numbers>
@@ -315,7 +316,7 @@ void check_comparable(const frame_features& a, const frame_features& b) {
     if (a.pelvis != b.pelvis)
         throw input_error(b.name, "its pelvis (" + b.point_names[b.pelvis] + ") differs from " + a.name +
                                       "'s (" + a.point_names[a.pelvis] + ")");
-    if (std::abs(a.frame_time - b.frame_time) > 1e-6 * a.frame_time)
+    if (!same_rate(a.frame_time, b.frame_time))
         throw input_error(b.name, "its frame rate differs from " + a.name +
                                       "'s; set the metric's fps to score clips of different rates");
     if (metric_to_json(a.scoring_metric) != metric_to_json(b.scoring_metric) ||

@@ -8,16 +8,36 @@
 
 namespace motion {
 
-std::vector<clip> load_graph_clips(const motion_graph& graph, const std::filesystem::path& graph_path) {
+std::filesystem::path clip_path(const graph_clip& clip, const std::filesystem::path& graph_path,
+                                const std::filesystem::path& clips_root) {
+    const std::filesystem::path source = clip.source;
+    if (!clips_root.empty()) return clips_root / (source.is_absolute() ? source.filename() : source);
+    if (source.is_absolute()) return source;
+    const std::filesystem::path beside = graph_path.parent_path() / source;
+    std::error_code error;
+    return std::filesystem::exists(beside, error) || !std::filesystem::exists(source, error) ? beside
+                                                                                             : source;
+}
+
+std::vector<clip> load_graph_clips(const motion_graph& graph, const std::filesystem::path& graph_path,
+                                   const std::filesystem::path& clips_root) {
     std::vector<clip> clips;
     for (const auto& gc : graph.clips) {
-        std::filesystem::path path = gc.source;
-        if (!std::filesystem::exists(path) && path.is_relative()) path = graph_path.parent_path() / gc.source;
+        const std::filesystem::path path = clip_path(gc, graph_path, clips_root);
         clips.push_back(at_rate(load_bvh(path), graph.scoring_metric.fps));
         if (clips.back().frames != gc.frames)
             throw input_error(path.string(), "has " + std::to_string(clips.back().frames) +
                                                  " frames, the graph says " + std::to_string(gc.frames) +
                                                  "; it changed since the graph was built");
+        const auto& first = clips.front().skeleton;
+        const auto& skeleton = clips.back().skeleton;
+        bool same = skeleton.size() == first.size();
+        for (int k = 0; same && k < first.size(); ++k)
+            same = skeleton.points[k].name == first.points[k].name &&
+                   skeleton.points[k].parent == first.points[k].parent;
+        if (!same)
+            throw input_error(path.string(), "its skeleton differs from " + clips.front().source +
+                                                 "'s; a graph plays its clips on one character");
     }
     return clips;
 }

@@ -48,13 +48,21 @@ cli_test(info_truncated EXIT 1 ARGS info ${bandai} ${work}/truncated.bvh
 cli_test(info_missing_file EXIT 1 ARGS info ${work}/missing.bvh
          STDERR "graphbuild: error: ${work}/missing.bvh: cannot open file")
 cli_test(info_help EXIT 0 ARGS info --help STDOUT "--json")
-cli_test(no_subcommand EXIT 106 ARGS)
+cli_test(no_subcommand EXIT 2 ARGS STDERR "graphbuild: error: A subcommand is required\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(fk_json EXIT 0 ARGS fk ${bandai} --start 10 --end 16 --stride 3
          STDOUT "^\\{\"joints\":\\[\"joint_Root\",\"Hips\",.*\"Toes_R_EndSite\"\\],\"parents\":\\[-1,0,1,.*\"frame_indices\":\\[10,13\\],\"frames\":\\[\\[\\[")
 cli_test(fk_out EXIT 0 ARGS fk ${bandai} --end 2 --out ${work}/fk.json FILE ${work}/fk.json "\"frame_indices\":\\[0,1\\]")
 cli_test(fk_bad_frame EXIT 1 ARGS fk ${work}/bad_frame.bvh --out ${work}/fk_bad.json NO_FILE ${work}/fk_bad.json
          STDERR "graphbuild: error: ${work}/bad_frame.bvh:15:1: frame 1 has 2 values, expected 3")
-cli_test(fk_bad_stride EXIT 105 ARGS fk ${bandai} --stride 0)
+cli_test(fk_bad_stride EXIT 2 ARGS fk ${bandai} --stride 0 STDERR_MATCHES "^graphbuild: error: --stride: Value 0 not in range")
+cli_test(fk_huge_stride EXIT 0 ARGS fk ${bandai} --stride 1000000000 --out ${work}/fk_one.json FILE ${work}/fk_one.json "\"frame_indices\":\\[0\\]")
+cli_test(fk_end_before_start EXIT 2 ARGS fk ${bandai} --start 10 --end 5
+         STDERR "graphbuild: error: --end: must not be before --start (10)\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(fk_start_past_the_end EXIT 1 ARGS fk ${bandai} --start 100000
+         STDERR "graphbuild: error: ${bandai}: has 146 frames; --start 100000 is past them")
+cli_test(fk_out_is_the_input EXIT 1 ARGS fk ${bandai} --out ${bandai}
+         STDERR "graphbuild: error: ${bandai}: is also an input of this run; it would be overwritten")
+cli_test(version EXIT 0 ARGS --version STDOUT "^graphbuild [0-9]+\\.[0-9]+\\.[0-9]+")
 
 file(WRITE ${work}/bad_field.json "{\"fps\": 30, \"terms\": {\"angles\": {\"coefficient\": 1, \"wieghts\": {}}}}")
 file(WRITE ${work}/bad_joint.json "{\"terms\": {\"angles\": {\"weights\": {\"Hed\": 1}}}}")
@@ -68,7 +76,7 @@ cli_test(matrix_stdout EXIT 0 ARGS matrix ${data}/walk_styles/bandai_namco_1/dat
 cli_test(matrix_png EXIT 0 ARGS matrix ${bandai} --png ${work}/m.png --threads 1 FILE ${work}/m.png "^.PNG")
 cli_test(matrix_bad_field EXIT 1 ARGS matrix ${bandai} --metric ${work}/bad_field.json --csv ${work}/never.csv
          NO_FILE ${work}/never.csv
-         STDERR "graphbuild: error: ${work}/bad_field.json: terms.angles.wieghts: unknown field; expected one of coefficient, weights, measure")
+         STDERR "graphbuild: error: ${work}/bad_field.json:1:63: terms.angles.wieghts: unknown field; expected one of coefficient, weights, measure")
 cli_test(matrix_bad_joint EXIT 1 ARGS matrix ${bandai} --metric ${work}/bad_joint.json --png ${work}/never.png
          NO_FILE ${work}/never.png
          STDERR "graphbuild: error: ${work}/bad_joint.json: terms.angles.weights.Hed: unknown joint 'Hed' in this skeleton")
@@ -103,7 +111,7 @@ cli_test(synth_demo EXIT 0 NEEDS demo_graph ARGS synth ${work}/graph.json --seco
 set_tests_properties(cli.synth_demo PROPERTIES FIXTURES_SETUP demo_walk)
 cli_test(synth_reads_back EXIT 0 NEEDS demo_walk ARGS info --json ${work}/walk.bvh STDOUT "\"frames\": 150,")
 cli_test(synth_bad_graph EXIT 1 ARGS synth ${work}/not_a_graph.json --seconds 1 --out ${work}/never.bvh NO_FILE ${work}/never.bvh
-         STDERR "graphbuild: error: ${work}/not_a_graph.json: not a graph JSON: [json.exception.out_of_range.403] key 'metric' not found")
+         STDERR "graphbuild: error: ${work}/not_a_graph.json:1:1: metric: missing")
 cli_test(build_mixed_skeletons EXIT 1 ARGS build ${bandai} ${data}/cmu/131_01.bvh --out ${work}/never.json NO_FILE ${work}/never.json
          STDERR "graphbuild: error: ${data}/cmu/131_01.bvh: its skeleton differs from ${bandai}'s; a motion graph needs clips of one skeleton")
 # Coverage: without bridges the brisk and slow walks are islands of their own.
@@ -114,16 +122,16 @@ cli_test(build_min_coverage EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --no
          STDERR_MATCHES "^graphbuild: error: the graph keeps 3 of 5 clips \\(60 %\\) and [0-9.]+ % of the frames, below the minimum coverage 90 %; lost: walk_brisk, walk_slow\n$")
 cli_test(build_empty_graph EXIT 1 ARGS build ${bandai} --threshold 1e-6 --quiet --out ${work}/never.json NO_FILE ${work}/never.json
          STDERR "graphbuild: error: no transitions: no cycle of transitions joins the clips, so the graph would be empty (the largest pair threshold was 1e-06; raise it, or give clips that come closer to each other)")
-cli_test(build_bad_spacing EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --spacing -1 --out ${work}/never.json NO_FILE ${work}/never.json
+cli_test(build_bad_spacing EXIT 2 NEEDS demo_walks ARGS build ${work}/demo --spacing -1 --out ${work}/never.json NO_FILE ${work}/never.json
          STDERR "graphbuild: error: --spacing: must be in [0, 60], got -1")
-cli_test(build_bad_bridge_blend EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --bridge-blend-seconds 0.1 --out ${work}/never.json
+cli_test(build_bad_bridge_blend EXIT 2 NEEDS demo_walks ARGS build ${work}/demo --bridge-blend-seconds 0.1 --out ${work}/never.json
          STDERR "graphbuild: error: --bridge-blend-seconds: must be in [blend_seconds, 10], got 0.1")
 cli_test(inspect_text EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json
          STDOUT "components +1 strongly connected, 0 dead ends\ncoverage +5 of 5 clips .*walk_turn_right")
 cli_test(inspect_json EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json --json
          STDOUT "\"components\": 1,\n  \"dead_ends\": 0,.*\"clip_edge_frames\": {")
 cli_test(inspect_bad_graph EXIT 1 ARGS inspect ${work}/not_a_graph.json
-         STDERR "graphbuild: error: ${work}/not_a_graph.json: not a graph JSON: [json.exception.out_of_range.403] key 'metric' not found")
+         STDERR "graphbuild: error: ${work}/not_a_graph.json:1:1: metric: missing")
 file(MAKE_DIRECTORY ${work}/empty)
 cli_test(build_empty_folder EXIT 1 ARGS build ${work}/empty STDERR "graphbuild: error: ${work}/empty: no .bvh files in this folder")
 cli_test(build_missing_file EXIT 1 ARGS build ${work}/missing.bvh STDERR "graphbuild: error: ${work}/missing.bvh: cannot open file")
@@ -156,8 +164,9 @@ cli_test(fitted_metric_scores EXIT 0 NEEDS demo_fit ARGS matrix ${demo}/walk_nor
          FILE ${work}/fitted.csv "^[0-9.e+-]+,[0-9.e+-]+,")
 file(WRITE ${work}/bad_votes.json "{\"clips\": [\"a\", \"b\", \"c\", \"d\"], \"trials\": [{\"shown\": [\"a\", \"b\", \"c\", \"d\"], \"chosen\": [\"a\", \"x\"]}]}")
 cli_test(table_bad_votes EXIT 1 ARGS table ${work}/bad_votes.json --csv ${work}/never.csv NO_FILE ${work}/never.csv
-         STDERR "graphbuild: error: ${work}/bad_votes.json: trials[0].chosen: \"x\" is not one of the clips")
+         STDERR "graphbuild: error: ${work}/bad_votes.json:1:92: trials[0].chosen[1]: \"x\" is not one of the clips")
 cli_test(fit_missing_clip EXIT 1 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json --out ${work}/never.json
          NO_FILE ${work}/never.json
          STDERR "graphbuild: error: ${work}/votes.json: clip 'walk_brisk' is not among the --clips files")
-cli_test(info_folder EXIT 1 ARGS info ${work} STDERR "graphbuild: error: ${work}: is a folder, not a file")
+cli_test(info_empty_folder EXIT 1 ARGS info ${work}/empty STDERR "graphbuild: error: ${work}/empty: no .bvh files in this folder")
+cli_test(info_folder EXIT 0 NEEDS demo_walks ARGS info --json ${work}/demo STDOUT "walk_brisk.*walk_normal.*walk_slow.*walk_turn_left.*walk_turn_right")

@@ -24,8 +24,13 @@ struct graph_file {
 void write_graph_json(const graph_file& file, std::ostream& out);
 /// The same as a string.
 std::string graph_json(const graph_file& file);
-/// Writes it to `path` atomically (files.hpp).
+/// Writes it to `path` atomically (files.hpp), each clip's source made relative to the graph
+/// file's folder (sources_relative_to), so that the graph and its clips move together.
 void save_graph_json(const graph_file& file, const std::filesystem::path& path);
+
+/// The clips with their sources relative to the folder of `graph_path` (where that can be said).
+std::vector<graph_clip> sources_relative_to(std::vector<graph_clip> clips,
+                                            const std::filesystem::path& graph_path);
 
 /// Reads a graph JSON as write_graph_json writes it; `source` names it in errors. Throws
 /// input_error naming the source and the field.

@@ -64,6 +64,14 @@ struct motion_graph {
     std::vector<std::vector<int>> out_edges() const;
 };
 
+/// Checks that a player can walk the graph without reading out of range or looping on nothing:
+/// every index in range; nodes sorted by clip and frame, inside their clips; clip edges joining
+/// consecutive nodes of one clip, forward; each transition edge leaving at its transition's
+/// leave node and arriving at its arrive node; curves inside their clips, starting at a blend
+/// window's corner, each step advancing one clip or both by one frame. Throws input_error with
+/// `source` and the first bad element (`edges[12]: ...`).
+void check_graph(const motion_graph& graph, const std::string& source);
+
 /// Nodes at every clip's first and last frame and wherever a transition leaves or arrives; a clip
 /// edge between consecutive nodes of each clip; an edge per transition, in the given order.
 /// `clips` and `transitions` become the graph's; the transitions' clips and frames must be in range.

@@ -6,7 +6,8 @@
 
 namespace motion {
 
-/// The number of threads `threads` asks for: itself when positive, else all cores (at least 1).
+/// The number of threads `threads` asks for: itself when positive (at most four per core), else all
+/// cores (at least 1).
 int thread_count(int threads);
 
 /// Calls work(n) once for every n in [0, count), on thread_count(threads) threads (the caller's

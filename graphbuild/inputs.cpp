@@ -1,0 +1,71 @@
+#include "inputs.hpp"
+
+#include <algorithm>
+#include <map>
+#include <motion/bvh.hpp>
+#include <motion/files.hpp>
+#include <motion/input_error.hpp>
+#include <sstream>
+
+namespace graphbuild {
+namespace {
+
+std::vector<std::filesystem::path> bvh_files_below(const std::filesystem::path& folder) {
+    std::vector<std::filesystem::path> found;
+    std::error_code error;
+    // Symbolic links to folders are not followed, so a link loop cannot make the walk endless.
+    for (auto it = std::filesystem::recursive_directory_iterator(folder, error);
+         !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error))
+        if (it->is_regular_file() && it->path().extension() == ".bvh") found.push_back(it->path());
+    if (error) throw motion::input_error(folder.string(), "cannot read this folder: " + error.message());
+    if (found.empty()) throw motion::input_error(folder.string(), "no .bvh files in this folder");
+    std::sort(found.begin(), found.end());
+    return found;
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& inputs) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& input : inputs) {
+        if (input.starts_with('@')) {
+            const std::filesystem::path list = input.substr(1);
+            std::istringstream lines(motion::read_text_file(list));
+            int count = 0;
+            for (std::string line; std::getline(lines, line);) {
+                if (!line.empty() && line.back() == '\r') line.pop_back();
+                if (line.empty() || line.front() == '#') continue;
+                const std::filesystem::path path(line);
+                files.push_back(path.is_absolute() ? path : list.parent_path() / path);
+                ++count;
+            }
+            if (count == 0) throw motion::input_error(list.string(), "lists no files");
+            continue;
+        }
+        std::error_code error;
+        if (std::filesystem::is_directory(input, error)) {
+            const auto found = bvh_files_below(input);
+            files.insert(files.end(), found.begin(), found.end());
+        } else {
+            files.emplace_back(input);
+        }
+    }
+    return files;
+}
+
+std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files) {
+    std::vector<motion::clip> clips;
+    std::map<std::string, std::string> named;
+    for (const auto& file : files) {
+        clips.push_back(motion::load_bvh(file));
+        clips.back().source = file.string();
+        const auto [at, fresh] = named.emplace(clips.back().name, file.string());
+        if (!fresh)
+            throw motion::input_error(file.string(),
+                                      "has the base name of " + at->second +
+                                          "; clips are known by their base names, so rename one");
+    }
+    return clips;
+}
+
+}  // namespace graphbuild

@@ -1,0 +1,21 @@
+#pragma once
+// What several subcommands read: lists of clips given as files, folders or @lists.
+
+#include <filesystem>
+#include <motion/clip.hpp>
+#include <string>
+#include <vector>
+
+namespace graphbuild {
+
+/// The BVH files that `inputs` name, in order: a file as given; a folder, every .bvh below it
+/// (sorted); `@LIST`, the paths in file LIST, one per line (relative ones to LIST's folder; blank
+/// lines and lines starting with # left out). Throws motion::input_error for a folder without
+/// .bvh files, a list that cannot be read, or no files at all.
+std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& inputs);
+
+/// Reads the clips, each with its source path. Clips are known by their base names, so two
+/// files of one base name are an error that names both.
+std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files);
+
+}  // namespace graphbuild
