@@ -30,7 +30,10 @@ std::vector<motion::frame_features> experiment_features(const motion::experiment
                                                         const std::vector<std::string>& files,
                                                         const motion::metric& m, const std::string& source) {
     std::map<std::string, std::string> by_name;
-    for (const auto& file : files) by_name[clip_name(file)] = file;
+    for (const auto& file : files)
+        if (const auto [at, fresh] = by_name.emplace(clip_name(file), file); !fresh)
+            throw motion::input_error(file, "has the base name of " + at->second +
+                                                "; clips are known by their base names, so rename one");
     std::vector<motion::frame_features> features;
     for (const auto& name : e.clips) {
         const auto found = by_name.find(name);
@@ -180,6 +183,7 @@ void add_fit_command(CLI::App& app) {
         fit.terms = {false, false, false};
         std::stringstream list(opts->terms);
         for (std::string term; std::getline(list, term, ',');) {
+            if (term.empty()) continue;
             if (term == "angles")
                 fit.terms[0] = true;
             else if (term == "positions")

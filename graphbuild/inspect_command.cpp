@@ -78,9 +78,17 @@ void add_inspect_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("inspect", "What a graph JSON holds: sizes, coverage, components, costs");
     cmd->add_option("graph", opts->graph, "graph JSON written by build")->required();
     cmd->add_flag("--json", opts->json, "Print the summary as JSON");
+    cmd->add_flag("--check", opts->check,
+                  "Also read the graph's clips and check them against it (sources, frames, one skeleton)");
+    cmd->add_option("--clips-root", opts->clips_root, "With --check: read the clips from this folder");
     cmd->callback([opts] {
-        const motion::graph_summary summary =
-            motion::summarize_graph(motion::load_graph_json(opts->graph).graph);
+        // Reading checks the graph itself (every index, edge and curve: motion::check_graph).
+        const motion::motion_graph graph = motion::load_graph_json(opts->graph).graph;
+        if (opts->check) {
+            motion::load_graph_clips(graph, opts->graph, opts->clips_root);
+            std::cerr << opts->graph << ": the graph and its " << graph.clips.size() << " clips check out\n";
+        }
+        const motion::graph_summary summary = motion::summarize_graph(graph);
         if (opts->json)
             std::cout << summary_json(summary).dump(2) << "\n";
         else

@@ -9,6 +9,7 @@ target_link_libraries(test_main PUBLIC Catch2::Catch2)
 add_executable(unit_tests
   bvh_test.cpp
   bvh_errors_test.cpp
+  files_test.cpp
   kinematics_test.cpp
   metric_test.cpp
   minima_test.cpp
@@ -21,10 +22,13 @@ add_executable(unit_tests
   transitions_test.cpp
   graph_test.cpp
   walkgen_test.cpp
+  fuzz_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen nlohmann_json::nlohmann_json motion_warnings)
 target_compile_definitions(unit_tests PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}"
-                           MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
+                           MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus"
+                           MOTION_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 
 include(Catch)
 # A test whose name does not reach ctest whole (discovery splits names at ';') would match nothing
@@ -48,10 +52,12 @@ add_test(NAME package_consumer
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 
 if(MOTION_FUZZ)
-  add_executable(fuzz_bvh fuzz/fuzz_bvh.cpp)
-  target_compile_options(fuzz_bvh PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz_bvh PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_bvh PRIVATE motion::motion)
+  foreach(target bvh metric graph votes)
+    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(fuzz_${target} PRIVATE motion::motion walkgen)
+  endforeach()
 endif()
 
 # Benchmarks: built with the tests, run by hand (figures in docs/performance.md), never by ctest.

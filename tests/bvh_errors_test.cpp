@@ -104,6 +104,8 @@ TEST_CASE("malformed BVH gets an error naming the file, line, column and what wa
          "t.bvh:18:13: expected a frame time in seconds from 0.0001 to 60, found '-0.03'"},
         {"infinite frame time", replaced(valid, "0.0333333", "inf"),
          "t.bvh:18:13: expected a frame time in seconds from 0.0001 to 60, found 'inf'"},
+        {"a joint name that is not UTF-8", replaced(valid, "JOINT Spine", "JOINT Sp\xffine"),
+         "t.bvh:6:9: a joint name that is not UTF-8 text"},
         {"a frame time of 1000 s, a day of frames at 30 fps", replaced(valid, "0.0333333", "1000"),
          "t.bvh:18:13: expected a frame time in seconds from 0.0001 to 60, found '1000'"},
         {"more Frames: than the limit", replaced(valid, "Frames: 2", "Frames: 1000001"),

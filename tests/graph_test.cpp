@@ -7,6 +7,7 @@
 #include <motion/graph_builder.hpp>
 #include <motion/graph_io.hpp>
 #include <motion/graph_summary.hpp>
+#include <motion/input_error.hpp>
 #include <motion/kinematics.hpp>
 #include <motion/resample.hpp>
 #include <motion/settings_error.hpp>
@@ -431,4 +432,97 @@ TEST_CASE("pruning keeps the largest strongly connected component, and islands w
     const auto lost = motion::prune_graph(none);
     CHECK(none.edges.empty());
     CHECK(lost.frames_lost == 39 + 19);
+}
+
+TEST_CASE("a graph that would make a walk read out of range or loop on nothing is refused", "[graph]") {
+    const std::vector<motion::graph_clip> clips{{"a", "", 40, 1.0 / 30}, {"b", "", 20, 1.0 / 30}};
+    motion::graph_transition t;
+    t.candidate = {0, 31, 1, 8, 0.1f};
+    t.curve = {{30, 7}, {31, 8}, {32, 9}};
+    t.blend_frames = 3;
+    const motion::motion_graph good = motion::assemble_graph(motion::default_metric(), clips, {t});
+    CHECK_NOTHROW(motion::check_graph(good, "g.json"));
+    const auto error_of = [](const motion::motion_graph& g) {
+        try {
+            motion::check_graph(g, "g.json");
+        } catch (const motion::input_error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const int transition_edge = static_cast<int>(good.edges.size()) - 1;
+    const std::vector<std::pair<std::function<void(motion::motion_graph&)>, std::string>> cases{
+        {[](auto& g) { g.nodes[1].frame = 40; }, "g.json: nodes[1]: outside the clips"},
+        {[](auto& g) { g.nodes[2].clip = 7; }, "g.json: nodes[2]: outside the clips"},
+        {[](auto& g) { std::swap(g.nodes[1], g.nodes[2]); },
+         "g.json: nodes[2]: not after the node before it (by clip, then frame)"},
+        {[](auto& g) { g.edges[0].to = 99; }, "g.json: edges[0]: a node that is not there"},
+        {[](auto& g) { g.edges[0].to = 4; },
+         "g.json: edges[0]: a clip edge must join a node to the next node of its clip"},
+        {[](auto& g) { g.edges[0].to = 0; },
+         "g.json: edges[0]: a clip edge must join a node to the next node of its clip"},
+        {[&](auto& g) { g.edges[transition_edge].transition = 3; },
+         "g.json: edges[" + std::to_string(transition_edge) + "]: a transition that is not there"},
+        {[&](auto& g) { g.edges[transition_edge].to = 0; },
+         "g.json: edges[" + std::to_string(transition_edge) +
+             "]: its nodes are not where its transition leaves and arrives"},
+        {[](auto& g) { g.transitions[0].curve.clear(); }, "g.json: transitions[0]: an empty curve"},
+        {[](auto& g) {
+             g.transitions[0].curve[1] = {31, 25};
+         },
+         "g.json: transitions[0]: its curve leaves the clips"},
+        {[](auto& g) {
+             g.transitions[0].curve[1] = {30, 7};
+         },
+         "g.json: transitions[0]: its curve steps by other than one frame of either clip or both"},
+        {[](auto& g) {
+             g.transitions[0].curve[2] = {34, 9};
+         },
+         "g.json: transitions[0]: its curve steps by other than one frame of either clip or both"},
+        {[](auto& g) { g.transitions[0].candidate.to_clip = 2; },
+         "g.json: transitions[0]: its centre pair is outside the clips"},
+        {[](auto& g) { g.clips[1].frame_time = 0; },
+         "g.json: clips[1]: a clip needs frames and a frame time"},
+    };
+    for (const auto& [change, message] : cases) {
+        INFO(message);
+        motion::motion_graph g = good;
+        change(g);
+        CHECK(error_of(g) == message);
+    }
+}
+
+TEST_CASE("a graph's clips are read beside it, or under --clips-root, and must be of one skeleton",
+          "[graph][synthesis][data]") {
+    const auto folder = std::filesystem::temp_directory_path() / "motion_graph_sources";
+    std::filesystem::remove_all(folder);
+    std::filesystem::create_directories(folder / "graphs");
+    const auto clips = locomotion({"walk_normal_005", "walk_normal_006"});
+    const auto built = build(clips);
+    const auto path = folder / "graphs" / "g.json";
+    motion::save_graph_json({built.graph, {}, built.report}, path);
+    const auto stored = motion::load_graph_json(path).graph;
+    for (std::size_t c = 0; c < clips.size(); ++c) {
+        CHECK(std::filesystem::path(stored.clips[c].source).is_relative());
+        CHECK(std::filesystem::equivalent(motion::clip_path(stored.clips[c], path), clips[c].source));
+    }
+    CHECK(motion::load_graph_clips(stored, path).size() == 2);
+    // Moved with its clips, the graph still finds them; --clips-root points anywhere else.
+    std::filesystem::create_directories(folder / "moved" / "graphs");
+    std::filesystem::copy_file(path, folder / "moved" / "graphs" / "g.json");
+    CHECK(motion::clip_path(stored.clips[0], folder / "moved" / "graphs" / "g.json", folder / "elsewhere") ==
+          folder / "elsewhere" / stored.clips[0].source);
+    // A clip of another skeleton under a graph's name is refused, not read past.
+    motion::motion_graph other = stored;
+    other.clips[1].source = test_data::file("cmu/131_01.bvh").string();
+    other.clips[1].frames =
+        motion::at_rate(motion::load_bvh(other.clips[1].source), other.scoring_metric.fps).frames;
+    try {
+        motion::load_graph_clips(other, path);
+        FAIL("a clip of another skeleton was read");
+    } catch (const motion::input_error& e) {
+        CHECK(std::string(e.what()).ends_with("its skeleton differs from " +
+                                              motion::clip_path(stored.clips[0], path).string() +
+                                              "'s; a graph plays its clips on one character"));
+    }
 }

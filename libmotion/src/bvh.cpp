@@ -109,6 +109,29 @@ int axis_of(channel c) {
 }
 
 /// Parses a finite decimal number (a leading '+' allowed, as some exporters write one).
+/// Whether `text` is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF).
+bool valid_utf8(std::string_view text) {
+    for (std::size_t k = 0; k < text.size();) {
+        const auto byte = static_cast<unsigned char>(text[k]);
+        const int length = byte < 0x80           ? 1
+                           : (byte >> 5) == 0x6  ? 2
+                           : (byte >> 4) == 0xE  ? 3
+                           : (byte >> 3) == 0x1E ? 4
+                                                 : 0;
+        if (length == 0 || k + length > text.size()) return false;
+        std::uint32_t code = length == 1 ? byte : byte & (0x7F >> length);
+        for (int n = 1; n < length; ++n) {
+            const auto next = static_cast<unsigned char>(text[k + n]);
+            if ((next & 0xC0) != 0x80) return false;
+            code = (code << 6) | (next & 0x3F);
+        }
+        static constexpr std::uint32_t least[5] = {0, 0, 0x80, 0x800, 0x10000};
+        if (code < least[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
+        k += static_cast<std::size_t>(length);
+    }
+    return true;
+}
+
 std::string shown_number(double value) {
     std::ostringstream text;
     text << value;
@@ -179,6 +202,8 @@ class bvh_parser {
         const token t = tokens_.next();
         if (t.text.empty() || t.text == "{" || t.text == "}")
             fail(t, "expected a joint name after " + std::string(after) + ", found " + quoted(t.text));
+        // Names go into JSON and glTF, which hold UTF-8 only.
+        if (!valid_utf8(t.text)) fail(t, "a joint name that is not UTF-8 text");
         return t;
     }
 

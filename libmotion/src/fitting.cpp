@@ -109,6 +109,10 @@ class fit_model {
             if (options.terms[t])
                 for (std::size_t p = 0; p < samples.points[t].size(); ++p)
                     columns_.push_back({t, static_cast<int>(p)});
+        if (columns_.empty())
+            throw input_error("fit",
+                              "no term to fit: every chosen term has no scored point (the starting "
+                              "metric weighs none of them)");
         // Every difference of every pair and column, contiguous per (pair, column).
         std::vector<float> all;
         for (const int pair : pairs_) {
@@ -402,8 +406,6 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
     std::vector<int> all(samples.pairs.size());
     std::iota(all.begin(), all.end(), 0);
     const fit_model model(samples, all, options);
-    if (model.columns() == 0)
-        throw input_error("fit", "no term to fit: every chosen term has no scored point");
     const start_result best = best_of_starts(model, options, options.starts, options.seed);
 
     fit_result result;

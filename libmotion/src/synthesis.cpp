@@ -22,8 +22,10 @@ std::filesystem::path clip_path(const graph_clip& clip, const std::filesystem::p
 std::vector<clip> load_graph_clips(const motion_graph& graph, const std::filesystem::path& graph_path,
                                    const std::filesystem::path& clips_root) {
     std::vector<clip> clips;
+    std::filesystem::path first_path;
     for (const auto& gc : graph.clips) {
         const std::filesystem::path path = clip_path(gc, graph_path, clips_root);
+        if (clips.empty()) first_path = path;
         clips.push_back(at_rate(load_bvh(path), graph.scoring_metric.fps));
         if (clips.back().frames != gc.frames)
             throw input_error(path.string(), "has " + std::to_string(clips.back().frames) +
@@ -36,7 +38,7 @@ std::vector<clip> load_graph_clips(const motion_graph& graph, const std::filesys
             same = skeleton.points[k].name == first.points[k].name &&
                    skeleton.points[k].parent == first.points[k].parent;
         if (!same)
-            throw input_error(path.string(), "its skeleton differs from " + clips.front().source +
+            throw input_error(path.string(), "its skeleton differs from " + first_path.string() +
                                                  "'s; a graph plays its clips on one character");
     }
     return clips;

@@ -170,3 +170,47 @@ cli_test(fit_missing_clip EXIT 1 NEEDS demo_votes ARGS fit --clips ${demo}/walk_
          STDERR "graphbuild: error: ${work}/votes.json: clip 'walk_brisk' is not among the --clips files")
 cli_test(info_empty_folder EXIT 1 ARGS info ${work}/empty STDERR "graphbuild: error: ${work}/empty: no .bvh files in this folder")
 cli_test(info_folder EXIT 0 NEEDS demo_walks ARGS info --json ${work}/demo STDOUT "walk_brisk.*walk_normal.*walk_slow.*walk_turn_left.*walk_turn_right")
+
+# One convention at every boundary: outputs that would clobber inputs or each other, all or none,
+# clip lists, ambiguous names, rates written with six digits, and the checks on a graph's clips.
+cli_test(build_out_twice EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/twice.json --dot ${work}/twice.json
+         NO_FILE ${work}/twice.json STDERR "graphbuild: error: ${work}/twice.json: is named twice as an output of this run")
+cli_test(build_out_is_input EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/demo/walk_slow.bvh
+         STDERR "graphbuild: error: ${work}/demo/walk_slow.bvh: is also an input of this run; it would be overwritten")
+cli_test(build_all_or_none EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --quiet --out ${work}/none.json
+         --dot ${work}/no/such/dir/g.dot NO_FILE ${work}/none.json
+         STDERR "graphbuild: error: ${work}/no/such/dir/g.dot: cannot open for writing")
+cli_test(period_loop_is_input EXIT 1 ARGS period ${bandai} --loop-out ${bandai}
+         STDERR "graphbuild: error: ${bandai}: is also an input of this run; it would be overwritten")
+cli_test(synth_out_is_a_clip EXIT 1 NEEDS demo_graph ARGS synth ${work}/graph.json --seconds 1 --out ${work}/demo/walk_brisk.bvh
+         STDERR "graphbuild: error: ${work}/demo/walk_brisk.bvh: is also an input of this run; it would be overwritten")
+cli_test(fit_out_is_votes EXIT 1 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json
+         --out ${work}/votes.json STDERR "graphbuild: error: ${work}/votes.json: is also an input of this run; it would be overwritten")
+file(WRITE ${work}/zero_metric.json "{\"terms\": {}}")
+cli_test(fit_zero_metric EXIT 1 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh
+         ${demo}/walk_turn_left.bvh ${demo}/walk_turn_right.bvh --votes ${work}/votes.json --metric ${work}/zero_metric.json
+         --measure abs --starts 2 --folds 0 --out ${work}/never.json NO_FILE ${work}/never.json
+         STDERR "graphbuild: error: fit: no term to fit: every chosen term has no scored point (the starting metric weighs none of them)")
+cli_test(fit_no_terms EXIT 2 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json --terms ,
+         --out ${work}/never.json
+         STDERR "graphbuild: error: --terms: names no term; expected some of angles, positions, velocities\n(graphbuild --help, or graphbuild COMMAND --help)")
+file(WRITE ${work}/clips.txt "# two of the demo walks\ndemo/walk_normal.bvh\n\ndemo/walk_slow.bvh\n")
+cli_test(info_clip_list EXIT 0 NEEDS demo_walks ARGS info --json @${work}/clips.txt
+         STDOUT "\"name\": \"walk_normal\",.*\"name\": \"walk_slow\",")
+file(MAKE_DIRECTORY ${work}/again)
+file(COPY ${data}/walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh DESTINATION ${work}/again)
+cli_test(distances_same_base_name EXIT 1 ARGS distances ${bandai} ${work}/again/dataset-1_walk_active_001.bvh
+         STDERR "graphbuild: error: ${work}/again/dataset-1_walk_active_001.bvh: has the base name of ${bandai}; clips are known by their base names, so rename one")
+file(WRITE ${work}/fps60.json "{\"fps\": 60}")
+cli_test(period_at_60_fps EXIT 0 ARGS period ${bandai} --metric ${work}/fps60.json --loop-out ${work}/loop60.bvh
+         FILE ${work}/loop60.bvh "Frame Time: 0.016666")
+set_tests_properties(cli.period_at_60_fps PROPERTIES FIXTURES_SETUP loop60)
+cli_test(matrix_30_against_60_fps EXIT 0 NEEDS loop60 ARGS matrix ${bandai} ${work}/loop60.bvh --metric ${work}/fps60.json
+         --csv ${work}/m60.csv FILE ${work}/m60.csv "^[0-9.e+-]+,")
+file(WRITE ${work}/own_rate.json "{\"fps\": null}")
+cli_test(matrix_rates_differ EXIT 1 NEEDS loop60 ARGS matrix ${bandai} ${work}/loop60.bvh --metric ${work}/own_rate.json
+         STDERR "graphbuild: error: loop60: its frame rate differs from dataset-1_walk_active_001's; set the metric's fps to score clips of different rates")
+cli_test(inspect_check EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json --check
+         STDERR "${work}/graph.json: the graph and its 5 clips check out")
+cli_test(inspect_check_elsewhere EXIT 1 NEEDS demo_graph ARGS inspect ${work}/graph.json --check --clips-root ${work}/empty
+         STDERR "graphbuild: error: ${work}/empty/demo/walk_brisk.bvh: cannot open file")
