@@ -15,6 +15,7 @@ target_link_libraries(graphbuild_core PUBLIC motion::motion PRIVATE nlohmann_jso
 add_executable(graphbuild
   main.cpp
   build_command.cpp
+  evaluate_command.cpp
   clip_commands.cpp
   experiment_commands.cpp
   fk_command.cpp

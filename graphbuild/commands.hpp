@@ -11,6 +11,7 @@ void add_matrix_command(CLI::App& app);
 void add_build_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
 void add_period_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_distances_command(CLI::App& app);

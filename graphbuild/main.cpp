@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
     graphbuild::add_build_command(app);
     graphbuild::add_synth_command(app);
     graphbuild::add_inspect_command(app);
+    graphbuild::add_evaluate_command(app);
     graphbuild::add_period_command(app);
     graphbuild::add_compare_command(app);
     graphbuild::add_distances_command(app);

@@ -5,18 +5,22 @@ add_library(motion
   src/bvh.cpp
   src/clip_distance.cpp
   src/features.cpp
+  src/feet.cpp
   src/fitting.cpp
+  src/foot_lock.cpp
   src/graph_builder.cpp
   src/graph_io.cpp
   src/graph_summary.cpp
   src/input_error.cpp
   src/json_input.cpp
   src/kinematics.cpp
+  src/leg_ik.cpp
   src/metric.cpp
   src/minima.cpp
   src/motion_graph.cpp
   src/parallel.cpp
   src/perceptual.cpp
+  src/quality.cpp
   src/period.cpp
   src/resample.cpp
   src/scoring.cpp
@@ -24,6 +28,7 @@ add_library(motion
   src/synthesis.cpp
   src/timewarp.cpp
   src/transitions.cpp
+  src/walk_log.cpp
 )
 add_library(motion::motion ALIAS motion)
 target_include_directories(motion PUBLIC

@@ -9,6 +9,7 @@ target_link_libraries(test_main PUBLIC Catch2::Catch2)
 add_executable(unit_tests
   bvh_test.cpp
   bvh_errors_test.cpp
+  feet_test.cpp
   files_test.cpp
   kinematics_test.cpp
   metric_test.cpp

@@ -14,6 +14,7 @@
 #include <motion/synthesis.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "procedural_walk.hpp"
 #include "test_data.hpp"
@@ -390,18 +391,59 @@ TEST_CASE("a synthesized walk has no jumps", "[graph][synthesis][data]") {
         source_step = std::max(source_step, step);
         source_turn = std::max(source_turn, turn);
     }
+    motion::synthesis_settings settings;
+    settings.seconds = 20;
     for (const std::uint64_t seed : {1, 2, 3}) {
         INFO("seed " << seed);
-        const auto walk = motion::synthesize_walk(built.graph, at_rate, 600, seed);
-        CHECK(walk.frames == 600);
-        const auto [step, turn] = largest_steps(walk);
+        settings.seed = seed;
+        const auto walk = motion::synthesize(built.graph, at_rate, settings);
+        CHECK(walk.motion.frames == 600);
+        const auto [step, turn] = largest_steps(walk.motion);
         CHECK(step <= 1.25 * source_step);
         CHECK(turn <= 1.25 * source_turn);
+        // The log accounts for every frame, segment after segment, along the graph's edges.
+        REQUIRE(!walk.log.segments.empty());
+        CHECK(walk.log.frames == 600);
+        CHECK(walk.log.segments.front().output_begin == 0);
+        CHECK(walk.log.segments.back().output_end == 600);
+        for (std::size_t k = 1; k < walk.log.segments.size(); ++k) {
+            CHECK(walk.log.segments[k].output_begin == walk.log.segments[k - 1].output_end);
+            CHECK(built.graph.edges[walk.log.segments[k].edge].from ==
+                  built.graph.edges[walk.log.segments[k - 1].edge].to);
+        }
+        // A walk arrives in a clip and plays at least min_clip_seconds of it before leaving, where
+        // the clip goes on.
+        for (std::size_t k = 0; k + 1 < walk.log.segments.size(); ++k)
+            if (walk.log.segments[k].kind == motion::edge_kind::transition) {
+                int played = 0;
+                std::size_t n = k + 1;
+                for (; n < walk.log.segments.size() && walk.log.segments[n].kind == motion::edge_kind::clip;
+                     ++n)
+                    played += walk.log.segments[n].output_end - walk.log.segments[n].output_begin;
+                if (n < walk.log.segments.size() && played < 30) {
+                    // Only a node with no clip edge out may end a stay that short.
+                    const int node = built.graph.edges[walk.log.segments[n - 1].edge].to;
+                    for (const int e : built.graph.out_edges()[node])
+                        CHECK(built.graph.edges[e].kind != motion::edge_kind::clip);
+                }
+            }
     }
-    // The same seed, the same walk.
-    const auto once = motion::synthesize_walk(built.graph, at_rate, 200, 9);
-    const auto again = motion::synthesize_walk(built.graph, at_rate, 200, 9);
-    CHECK(once.translations == again.translations);
+    // The same seed, the same walk; its log, written and read back, replays to the same frames.
+    settings.seed = 9;
+    const auto once = motion::synthesize(built.graph, at_rate, settings);
+    const auto again = motion::synthesize(built.graph, at_rate, settings);
+    CHECK(once.motion.translations == again.motion.translations);
+    std::ostringstream text;
+    motion::write_walk_log(once.log, built.graph, text);
+    const motion::walk_log read = motion::parse_walk_log(text.str(), "walk.json");
+    const auto replayed = motion::replay(built.graph, at_rate, read, settings);
+    CHECK(replayed.motion.translations == once.motion.translations);
+    CHECK(replayed.motion.rotations == once.motion.rotations);
+    // It starts at the origin, travelling along +Z.
+    const auto world = motion::forward_kinematics(once.motion);
+    const Eigen::Vector3d start = world.positions_at(0)[pelvis], later = world.positions_at(15)[pelvis];
+    CHECK(std::hypot(start.x(), start.z()) < 1e-6);
+    CHECK(std::abs(later.x()) < 0.2 * (later.z() - start.z()));
 }
 
 TEST_CASE("pruning keeps the largest strongly connected component, and islands when asked", "[graph]") {

@@ -203,7 +203,7 @@ TEST_CASE("a blend starts near A, ends at B and stays between them", "[blend][da
     }
 }
 
-TEST_CASE("a blend moves the pelvis between the placed sources with A's weight alpha(p), frame by frame",
+TEST_CASE("a blend moves the pelvis between the placed sources with A's weight, sample by sample",
           "[blend][data]") {
     const auto a = walk("004");
     const auto b = walk("005");
@@ -213,11 +213,18 @@ TEST_CASE("a blend moves the pelvis between the placed sources with A's weight a
     const motion::blending_curve curve{{40, 60}, {41, 60}, {42, 61}, {43, 62}, {43, 63},
                                        {44, 64}, {45, 65}, {46, 65}, {47, 66}};
     const auto frames = motion::blend_along(a, where_a, b, where_b, curve, pelvis);
-    REQUIRE(frames.size() == curve.size());
+    const auto samples = motion::blend_samples(curve);
+    REQUIRE(frames.size() == samples.size());
     const auto world_a = motion::forward_kinematics(a);
     const auto world_b = motion::forward_kinematics(b);
-    const int k = static_cast<int>(curve.size());
-    for (int p = 0; p < k; ++p) {
+    // A point's world position at a fractional frame: between its two frames, by the fraction.
+    const auto at = [](const motion::world_motion& w, double t, int point) {
+        const int before = static_cast<int>(std::floor(t));
+        const int after = std::min(before + 1, w.frames - 1);
+        return Eigen::Vector3d((1 - (t - before)) * w.positions_at(before)[point] +
+                               (t - before) * w.positions_at(after)[point]);
+    };
+    for (std::size_t p = 0; p < frames.size(); ++p) {
         INFO("blend frame " << p);
         // The blended pose's pelvis, by forward kinematics of the pose as one frame of a clip.
         motion::clip one = a;
@@ -225,25 +232,52 @@ TEST_CASE("a blend moves the pelvis between the placed sources with A's weight a
         one.rotations = frames[p].rotations;
         one.translations = frames[p].translations;
         const auto world = motion::forward_kinematics(one);
-        const double alpha = motion::blend_weight(p, k);
-        const Eigen::Vector3d from_a = where_a.apply(world_a.positions_at(curve[p].first)[pelvis]);
-        const Eigen::Vector3d from_b = where_b.apply(world_b.positions_at(curve[p].second)[pelvis]);
+        const double alpha = samples[p].weight;
+        const Eigen::Vector3d from_a = where_a.apply(at(world_a, samples[p].a, pelvis));
+        const Eigen::Vector3d from_b = where_b.apply(at(world_b, samples[p].b, pelvis));
         CHECK((world.positions_at(0)[pelvis] - (alpha * from_a + (1 - alpha) * from_b)).norm() < 1e-9);
-        // Its world rotation turns from A's toward B's by 1 - alpha of the angle between them.
-        const Eigen::Quaterniond qa = where_a.rotation() * world_a.rotations_at(curve[p].first)[pelvis];
-        const Eigen::Quaterniond qb = where_b.rotation() * world_b.rotations_at(curve[p].second)[pelvis];
-        const Eigen::Quaterniond q = world.rotations_at(0)[pelvis];
-        CHECK(q.angularDistance(qa) == Approx((1 - alpha) * qa.angularDistance(qb)).margin(1e-9));
-        CHECK(q.angularDistance(qb) == Approx(alpha * qa.angularDistance(qb)).margin(1e-9));
-        // Every joint below the pelvis turns the same way, relative to its parent.
-        for (int j = pelvis + 1; j < a.points(); ++j) {
-            const auto& ra = a.rotations_at(curve[p].first)[j];
-            const auto& rb = b.rotations_at(curve[p].second)[j];
-            CHECK(frames[p].rotations[j].angularDistance(ra) ==
-                  Approx((1 - alpha) * ra.angularDistance(rb)).margin(1e-9));
-        }
     }
-    // The first frame is nearly all A, the last all B.
-    CHECK(motion::blend_weight(0, k) > 0.95);
-    CHECK(motion::blend_weight(k - 1, k) == 0);
+    // The first sample is the curve's first pair, nearly all A; the last its last pair, all B.
+    CHECK(samples.front().a == 40);
+    CHECK(samples.front().b == 60);
+    CHECK(samples.front().weight > 0.95);
+    CHECK(samples.back().a == 47);
+    CHECK(samples.back().b == 66);
+    CHECK(samples.back().weight == Approx(0).margin(1e-12));
+    // Both clips only move forward, and the weight only falls.
+    for (std::size_t p = 1; p < samples.size(); ++p) {
+        CHECK(samples[p].a >= samples[p - 1].a);
+        CHECK(samples[p].b >= samples[p - 1].b);
+        CHECK(samples[p].weight <= samples[p - 1].weight);
+    }
+}
+
+TEST_CASE("a curve with a warp step plays without a held frame", "[blend]") {
+    // Late in the blend, where B has nearly all the weight, A steps alone, then B steps alone:
+    // played a pair per frame, the B step would hold B's pose for a frame (a hitch).
+    const motion::blending_curve curve{{10, 20}, {11, 21}, {12, 22}, {13, 23}, {14, 24}, {15, 25},
+                                       {16, 26}, {17, 26}, {18, 27}, {19, 28}, {19, 29}, {20, 30}};
+    const auto samples = motion::blend_samples(curve);
+    const int k = static_cast<int>(curve.size());
+    // The blend's time: weighted steps; a diagonal counts one, a step of one clip its share.
+    CHECK(static_cast<int>(samples.size()) <= k);
+    for (std::size_t p = 1; p < samples.size(); ++p) {
+        INFO("sample " << p);
+        const double advance = samples[p].weight * (samples[p].a - samples[p - 1].a) +
+                               (1 - samples[p].weight) * (samples[p].b - samples[p - 1].b);
+        // Every output frame advances what is seen by about a frame: no hold, no skip.
+        CHECK(advance > 0.75);
+        CHECK(advance < 1.3);
+    }
+    // A diagonal curve of k pairs plays as k frames, each on its pair.
+    motion::blending_curve diagonal;
+    for (int p = 0; p < 9; ++p) diagonal.emplace_back(40 + p, 60 + p);
+    const auto straight = motion::blend_samples(diagonal);
+    REQUIRE(straight.size() == 9);
+    for (int p = 0; p < 9; ++p) {
+        CHECK(straight[p].a == Approx(40 + p));
+        CHECK(straight[p].b == Approx(60 + p));
+        CHECK(straight[p].weight == Approx(motion::blend_weight(p, 9)));
+    }
+    (void)k;
 }

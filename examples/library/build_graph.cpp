@@ -49,11 +49,14 @@ int main(int argc, char** argv) {
         std::filesystem::create_directories(out);
         motion::save_graph_json({built.graph, settings, report}, out / "graph.json");
 
-        // A walk plays the clips at the metric's rate; ten seconds from the node seed 7 picks.
+        // A walk plays the clips at the metric's rate: ten seconds, from the node seed 7 picks, feet
+        // held where they are planted.
         std::vector<motion::clip> at_rate;
         for (const auto& c : clips) at_rate.push_back(motion::at_rate(c, metric.fps));
-        const int frames = static_cast<int>(10 / at_rate.front().frame_time);
-        motion::save_bvh(motion::synthesize_walk(built.graph, at_rate, frames, 7), out / "walk.bvh");
+        motion::synthesis_settings walk;
+        walk.seconds = 10;
+        walk.seed = 7;
+        motion::save_bvh(motion::synthesize(built.graph, at_rate, walk).motion, out / "walk.bvh");
         std::cout << "wrote " << (out / "graph.json").string() << " and " << (out / "walk.bvh").string()
                   << "\n";
     } catch (const motion::input_error& e) {  // a bad file: names it

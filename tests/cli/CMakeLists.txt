@@ -214,3 +214,21 @@ cli_test(inspect_check EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json -
          STDERR "${work}/graph.json: the graph and its 5 clips check out")
 cli_test(inspect_check_elsewhere EXIT 1 NEEDS demo_graph ARGS inspect ${work}/graph.json --check --clips-root ${work}/empty
          STDERR "graphbuild: error: ${work}/empty/demo/walk_brisk.bvh: cannot open file")
+
+# Walks an animator would accept: a log of what played, feet locked by default, rates, evaluate.
+cli_test(synth_log EXIT 0 NEEDS demo_graph ARGS synth ${work}/graph.json --seconds 4 --seed 2 --out ${work}/logged.bvh
+         --log ${work}/walk_log.json FILE ${work}/walk_log.json "\"format\": \"motiongraph-walk/1\",.*\"segments\": \\[")
+set_tests_properties(cli.synth_log PROPERTIES FIXTURES_SETUP demo_log)
+cli_test(evaluate_walk EXIT 0 NEEDS demo_log ARGS evaluate ${work}/logged.bvh --log ${work}/walk_log.json --reference ${work}/demo --json
+         STDOUT "\"measures\": {.*\"drift_median\": [0-9.e+-]+,.*\"blended_share\": [0-9.e+-]+.*\"reference\": {")
+cli_test(synth_start_clip EXIT 0 NEEDS demo_graph ARGS synth ${work}/graph.json --seconds 2 --start-clip walk_slow --no-foot-lock
+         --fps 60 --out ${work}/slow60.bvh FILE ${work}/slow60.bvh "Frames: 119\nFrame Time: 0.016666")
+cli_test(synth_unknown_start_clip EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --start-clip nowhere --out ${work}/never.bvh
+         STDERR "graphbuild: error: --start-clip: no clip of the graph is named 'nowhere'\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(synth_bad_fps EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --fps fast --out ${work}/never.bvh
+         STDERR "graphbuild: error: --fps: expected a number or 'source', found 'fast'\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(synth_log_is_graph EXIT 1 NEEDS demo_graph ARGS synth ${work}/graph.json --out ${work}/w.bvh --log ${work}/graph.json
+         STDERR "graphbuild: error: ${work}/graph.json: is also an input of this run; it would be overwritten")
+file(WRITE ${work}/bad_log.json "{\"format\": \"motiongraph-walk/1\", \"frames\": -3}")
+cli_test(evaluate_bad_log EXIT 1 NEEDS demo_log ARGS evaluate ${work}/logged.bvh --log ${work}/bad_log.json
+         STDERR "graphbuild: error: ${work}/bad_log.json:1:44: frames: expected a whole number in [0, 100000000], found -3")

@@ -61,7 +61,10 @@ inline void graph(std::string_view text) {
         clips.push_back(std::move(still));
     }
     try {
-        motion::synthesize_walk(file.graph, clips, 30, 1);
+        motion::synthesis_settings settings;
+        settings.seconds = 30 * file.graph.clips.front().frame_time;
+        settings.foot_lock = false;  // still clips have no steps to lock
+        motion::synthesize(file.graph, clips, settings);
     } catch (const motion::input_error&) {  // a node with no way out
     }
 }
