@@ -14,11 +14,21 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json measures_json(const motion::quality_measures& m) {
-    return {{"frames", m.frames},           {"seconds", m.seconds},
-            {"footsteps", m.drifts.size()}, {"drift_median", m.drift_median},
-            {"drift_p90", m.drift_p90},     {"largest_acceleration", m.largest_acceleration},
-            {"hitches", m.hitches.size()},  {"hitches_per_minute", m.hitches_per_minute}};
+json measures_json(const motion::quality_measures& m, bool details) {
+    json j{{"frames", m.frames},
+           {"seconds", m.seconds},
+           {"footsteps", m.drifts.size()},
+           {"drift_median", m.drift_median},
+           {"drift_p90", m.drift_p90},
+           {"largest_acceleration", m.largest_acceleration},
+           {"hitches", m.hitches.size()},
+           {"hitches_per_minute", m.hitches_per_minute}};
+    if (details) {
+        j["footstep_drifts"] = m.drifts;
+        j["accelerations"] = m.accelerations;
+        j["hitch_frames"] = m.hitches;
+    }
+    return j;
 }
 
 }  // namespace
@@ -27,7 +37,7 @@ void add_evaluate_command(CLI::App& app) {
     struct options {
         std::string walk, log;
         std::vector<std::string> reference;
-        bool json = false;
+        bool json = false, details = false;
     };
     auto opts = std::make_shared<options>();
     auto* cmd = app.add_subcommand(
@@ -38,6 +48,7 @@ void add_evaluate_command(CLI::App& app) {
                     "The source clips to compare with: BVH files, folders or @LIST files");
     cmd->add_option("--log", opts->log, "The walk's log from synth --log: adds the share of blended frames");
     cmd->add_flag("--json", opts->json, "Print JSON");
+    cmd->add_flag("--details", opts->details, "With --json: every footstep's drift, every frame's acceleration, the hitches");
     cmd->callback([opts] {
         const motion::clip walk = motion::load_bvh(opts->walk);
         const motion::quality_measures measured = motion::measure_quality(walk);
@@ -50,9 +61,9 @@ void add_evaluate_command(CLI::App& app) {
         if (!opts->log.empty())
             blended = motion::blended_share(motion::load_walk_log(opts->log), walk.frames);
         if (opts->json) {
-            json j{{"walk", opts->walk}, {"measures", measures_json(measured)}};
+            json j{{"walk", opts->walk}, {"measures", measures_json(measured, opts->details)}};
             if (blended) j["measures"]["blended_share"] = *blended;
-            if (reference) j["reference"] = measures_json(*reference);
+            if (reference) j["reference"] = measures_json(*reference, opts->details);
             std::cout << j.dump(2) << "\n";
             return;
         }

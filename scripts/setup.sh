@@ -14,7 +14,8 @@ graphbuild=build/graphbuild/graphbuild
 build/examples/make_walks "$demo/clips" >/dev/null
 "$graphbuild" build "$demo/clips" --out "$demo/graph.json" --dot "$demo/graph.dot" --heatmaps "$demo/heatmaps"
 "$graphbuild" inspect "$demo/graph.json"
-"$graphbuild" synth "$demo/graph.json" --seconds 20 --seed 1 --out "$demo/walk.bvh"
+"$graphbuild" synth "$demo/graph.json" --seconds 20 --seed 1 --out "$demo/walk.bvh" --log "$demo/walk.log.json"
+"$graphbuild" evaluate "$demo/walk.bvh" --log "$demo/walk.log.json" --reference "$demo/clips"
 "$graphbuild" info "$demo/walk.bvh"
 echo
 echo "demo output in $(pwd)/$demo:"
@@ -23,3 +24,4 @@ echo "  graph.json   the motion graph (docs/graph-format.md)"
 echo "  graph.dot    the same for Graphviz (dot -Tsvg graph.dot > graph.svg)"
 echo "  heatmaps/    the frame-pair scores of each clip pair, transitions in red"
 echo "  walk.bvh     20 s synthesized by walking the graph (plays in Blender or three.js)"
+echo "  walk.log.json  what the walk played, segment by segment"
