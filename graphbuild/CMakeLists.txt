@@ -22,6 +22,7 @@ add_executable(graphbuild
   info_command.cpp
   inspect_command.cpp
   matrix_command.cpp
+  path_command.cpp
   synth_command.cpp
 )
 target_link_libraries(graphbuild PRIVATE graphbuild_core CLI11::CLI11 nlohmann_json::nlohmann_json motion_warnings)

@@ -10,6 +10,7 @@ void add_fk_command(CLI::App& app);
 void add_matrix_command(CLI::App& app);
 void add_build_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_path_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_period_command(CLI::App& app);

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
     graphbuild::add_matrix_command(app);
     graphbuild::add_build_command(app);
     graphbuild::add_synth_command(app);
+    graphbuild::add_path_command(app);
     graphbuild::add_inspect_command(app);
     graphbuild::add_evaluate_command(app);
     graphbuild::add_period_command(app);

@@ -19,6 +19,7 @@ add_library(motion
   src/minima.cpp
   src/motion_graph.cpp
   src/parallel.cpp
+  src/path_search.cpp
   src/perceptual.cpp
   src/quality.cpp
   src/period.cpp

@@ -23,6 +23,7 @@ add_executable(unit_tests
   transitions_test.cpp
   graph_test.cpp
   walkgen_test.cpp
+  path_test.cpp
   fuzz_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen nlohmann_json::nlohmann_json motion_warnings)

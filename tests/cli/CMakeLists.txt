@@ -232,3 +232,32 @@ cli_test(synth_log_is_graph EXIT 1 NEEDS demo_graph ARGS synth ${work}/graph.jso
 file(WRITE ${work}/bad_log.json "{\"format\": \"motiongraph-walk/1\", \"frames\": -3}")
 cli_test(evaluate_bad_log EXIT 1 NEEDS demo_log ARGS evaluate ${work}/logged.bvh --log ${work}/bad_log.json
          STDERR "graphbuild: error: ${work}/bad_log.json:1:44: frames: expected a whole number in [0, 100000000], found -3")
+
+# Walks that go where they are asked: a path, a goal, and bad PATH.json files.
+file(WRITE ${work}/line.json "{\"points\": [[0, 0], [0, 300], [150, 450]]}")
+file(WRITE ${work}/one_point.json "{\"points\": [[0, 0]]}")
+file(WRITE ${work}/points_not_array.json "{\"points\": 3}")
+file(WRITE ${work}/nan_point.json "{\"points\": [[0, 0], [NaN, 1]]}")
+file(WRITE ${work}/empty_path.json "")
+cli_test(path_demo EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out ${work}/path.bvh
+         --log ${work}/path_log.json STDOUT "^[0-9.]+ s of motion \\([0-9]+ frames\\)\\; from the path: mean [0-9.e+-]+, largest"
+         FILE ${work}/path_log.json "\"format\": \"motiongraph-walk/1\",.*\"segments\": \\[")
+cli_test(path_goal_json EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --goal=-200,300 --facing 90 --out ${work}/goal.bvh --json
+         STDOUT "\"end_distance\": [0-9.e+-]+,\n  \"final_facing_degrees\": [0-9.e+-]+,\n  \"searches\": [0-9]+,\n  \"expansions\": [0-9]+")
+cli_test(path_one_point EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/one_point.json --out ${work}/never.bvh
+         NO_FILE ${work}/never.bvh
+         STDERR "graphbuild: error: ${work}/one_point.json:1:12: points: expected 2 to 1000000 items, found 1")
+cli_test(path_points_not_array EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/points_not_array.json --out ${work}/never.bvh
+         STDERR "graphbuild: error: ${work}/points_not_array.json:1:12: points: expected an array, found 3")
+cli_test(path_nan EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/nan_point.json --out ${work}/never.bvh
+         STDERR_MATCHES "^graphbuild: error: ${work}/nan_point.json:1:22: not valid JSON")
+cli_test(path_empty EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/empty_path.json --out ${work}/never.bvh
+         STDERR_MATCHES "^graphbuild: error: ${work}/empty_path.json:1:1: ")
+cli_test(path_bad_goal EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --goal 3 --out ${work}/never.bvh
+         STDERR "graphbuild: error: --goal: expected X,Z (two numbers), found '3'\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(path_needs_a_path EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --out ${work}/never.bvh
+         STDERR "graphbuild: error: --path or --goal is required\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(path_out_is_the_path EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out ${work}/line.json
+         STDERR "graphbuild: error: ${work}/line.json: is also an input of this run; it would be overwritten")
+cli_test(path_commit_past_horizon EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --horizon 1 --commit 2 --out ${work}/never.bvh
+         STDERR "graphbuild: error: --commit: must be in (0, horizon_seconds]")

@@ -1,0 +1,130 @@
+#include <cstdio>
+#include <iostream>
+#include <motion/bvh.hpp>
+#include <motion/files.hpp>
+#include <motion/graph_io.hpp>
+#include <motion/path_search.hpp>
+#include <motion/settings_error.hpp>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "commands.hpp"
+
+namespace graphbuild {
+
+void add_path_command(CLI::App& app) {
+    struct options {
+        std::string graph, path, goal, out, log, clips_root, start_clip, only;
+        std::optional<double> facing_degrees;
+        int start_frame = 0;
+        bool no_foot_lock = false, json = false;
+        motion::path_settings settings;
+    };
+    auto opts = std::make_shared<options>();
+    auto& s = opts->settings;
+    auto* cmd =
+        app.add_subcommand("path", "Walk the graph along a path on the floor, or to a goal (docs/path.md)");
+    cmd->add_option("graph", opts->graph, "graph JSON written by build")->required();
+    auto* path =
+        cmd->add_option("--path", opts->path, "PATH.json: {\"points\": [[x, z], ...]} in the clips' units");
+    cmd->add_option("--goal", opts->goal, "X,Z: reach this point from the origin instead")->excludes(path);
+    cmd->add_option("--facing", opts->facing_degrees, "Face this way at the end, degrees from +Z toward +X");
+    cmd->add_option("--facing-weight", s.facing_weight,
+                    "With --facing: file units² of path error a radian² of facing off costs (default 1e4)")
+        ->check(CLI::Range(0.0, 1e12));
+    cmd->add_option("--only", opts->only, "Play only clips whose names match this glob, e.g. 'walk*'");
+    cmd->add_option("--horizon", s.horizon_seconds, "Seconds each search looks ahead (default 5)")
+        ->check(CLI::Range(1e-3, 60.0));
+    cmd->add_option("--commit", s.commit_seconds, "Seconds of each search's best walk kept (default 0.5)")
+        ->check(CLI::Range(1e-3, 60.0));
+    cmd->add_option("--max-expansions", s.max_expansions, "Edges one search may expand (default 300000)")
+        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+    cmd->add_option("--start-clip", opts->start_clip,
+                    "Start in this clip (default: where the path is best begun)");
+    cmd->add_option("--start-frame", opts->start_frame,
+                    "With --start-clip: its first node at or after this frame")
+        ->check(CLI::Range(0, 100'000'000));
+    cmd->add_flag("--no-foot-lock", opts->no_foot_lock, "Leave planted feet as the blends put them");
+    cmd->add_option("--clips-root", opts->clips_root, "Read the graph's clips from this folder");
+    cmd->add_option("--log", opts->log, "Write what the walk played, segment by segment, as JSON");
+    cmd->add_flag("--json", opts->json, "Print the report as JSON");
+    cmd->add_option("--out", opts->out, "BVH file to write (- for standard output)")->required();
+    cmd->callback([opts] {
+        auto& settings = opts->settings;
+        if (opts->path.empty() && opts->goal.empty()) throw CLI::RequiredError("--path or --goal");
+        settings.playing.foot_lock = !opts->no_foot_lock;
+        settings.only = opts->only;
+        if (opts->facing_degrees) settings.final_facing = *opts->facing_degrees * std::numbers::pi / 180;
+        motion::refuse_clobbering({opts->graph, opts->path}, {opts->out, opts->log});
+        const motion::motion_graph graph = motion::load_graph_json(opts->graph).graph;
+        std::vector<std::filesystem::path> sources{opts->graph, opts->path};
+        for (const auto& c : graph.clips)
+            sources.push_back(motion::clip_path(c, opts->graph, opts->clips_root));
+        motion::refuse_clobbering(sources, {opts->out, opts->log});
+        if (!opts->start_clip.empty()) {
+            const auto clip = std::find_if(graph.clips.begin(), graph.clips.end(),
+                                           [&](const auto& c) { return c.name == opts->start_clip; });
+            if (clip == graph.clips.end())
+                throw CLI::ValidationError("--start-clip",
+                                           "no clip of the graph is named '" + opts->start_clip + "'");
+            const int index = static_cast<int>(clip - graph.clips.begin());
+            const auto node = std::find_if(graph.nodes.begin(), graph.nodes.end(), [&](const auto& n) {
+                return n.clip == index && n.frame >= opts->start_frame;
+            });
+            if (node == graph.nodes.end())
+                throw CLI::ValidationError("--start-frame",
+                                           "clip '" + opts->start_clip + "' has no node at or after it");
+            settings.start_node = static_cast<int>(node - graph.nodes.begin());
+        }
+        Eigen::Vector2d goal{0, 0};
+        if (!opts->goal.empty()) {
+            double x = 0, z = 0;
+            char comma = 0, extra = 0;
+            if (std::sscanf(opts->goal.c_str(), "%lf %c %lf %c", &x, &comma, &z, &extra) != 3 ||
+                comma != ',' || !std::isfinite(x) || !std::isfinite(z))
+                throw CLI::ValidationError("--goal",
+                                           "expected X,Z (two numbers), found '" + opts->goal + "'");
+            goal = {x, z};
+        }
+        try {
+            settings.validate();
+        } catch (const motion::settings_error& e) {
+            throw motion::settings_error(e.field() == "commit_seconds" ? "--commit" : "--" + e.field(),
+                                         e.message());
+        }
+        const auto clips = motion::load_graph_clips(graph, opts->graph, opts->clips_root);
+        const motion::path_result r =
+            opts->goal.empty()
+                ? motion::follow_path(graph, clips, motion::load_floor_path(opts->path), settings)
+                : motion::reach_goal(graph, clips, goal, settings);
+        motion::output_files outputs;
+        outputs.add(opts->out, [&](std::ostream& out) { motion::write_bvh(r.walk.motion, out); });
+        if (!opts->log.empty())
+            outputs.add(opts->log,
+                        [&](std::ostream& out) { motion::write_walk_log(r.walk.log, graph, out); });
+        outputs.commit();
+        const double seconds_of_motion = r.walk.log.frames * r.walk.log.frame_time;
+        if (opts->json) {
+            const nlohmann::ordered_json j{{"frames", r.walk.log.frames},
+                                           {"seconds", seconds_of_motion},
+                                           {"mean_distance", r.mean_distance},
+                                           {"largest_distance", r.largest_distance},
+                                           {"end_distance", r.end_distance},
+                                           {"final_facing_degrees", r.final_facing * 180 / std::numbers::pi},
+                                           {"searches", r.searches},
+                                           {"expansions", r.expansions},
+                                           {"search_seconds", r.seconds}};
+            std::cout << j.dump(2) << "\n";
+        } else {
+            std::printf(
+                "%.1f s of motion (%d frames); from the path: mean %.3g, largest %.3g, at the end %.3g file "
+                "units;"
+                " ends facing %.1f degrees; %d searches, %llu edges expanded in %.2f s\n",
+                seconds_of_motion, r.walk.log.frames, r.mean_distance, r.largest_distance, r.end_distance,
+                r.final_facing * 180 / std::numbers::pi, r.searches,
+                static_cast<unsigned long long>(r.expansions), r.seconds);
+        }
+    });
+}
+
+}  // namespace graphbuild

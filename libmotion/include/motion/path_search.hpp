@@ -1,0 +1,102 @@
+#pragma once
+// Motion that goes where it is asked: a graph walk that follows a path on the floor or reaches a
+// goal, found by branch and bound over graph walks (Kovar, Gleicher and Pighin 2002, section 5;
+// docs/path.md).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <motion/motion_graph.hpp>
+#include <motion/synthesis.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace motion {
+
+/// A polyline on the floor: (x, z) points in the clips' file units.
+using floor_path = std::vector<Eigen::Vector2d>;
+
+/// Reads PATH.json, {"points": [[x, z], ...]} (docs/path.md): at least two points, finite, not all
+/// at one place. Throws input_error naming the field.
+floor_path parse_floor_path(std::string_view text, const std::string& source);
+floor_path load_floor_path(const std::filesystem::path& path);
+
+struct path_settings {
+    /// Each search looks this far ahead, in seconds of motion, > 0.
+    double horizon_seconds = 5;
+    /// Of the best walk found, this much is kept before searching again (at least one edge), in
+    /// (0, horizon_seconds].
+    double commit_seconds = 0.5;
+    /// A search stops after expanding this many edges and keeps the best walk it has. >= 1.
+    std::uint64_t max_expansions = 300'000;
+    /// Start at this node; none: the node whose best walk over the first horizon fits the path best.
+    std::optional<int> start_node;
+    /// Only clips whose names match this glob (`*` and `?`) are played; empty: all.
+    std::string only;
+    /// Face this way at the end, radians about the vertical from +Z toward +X; none: any way.
+    std::optional<double> final_facing;
+    /// How facing off weighs against the path's squared distances (file units²
+    /// per radian², added once at the end).
+    double facing_weight = 1e4;
+    /// How the chosen walk is played (feet locked, output rate).
+    synthesis_settings playing;
+
+    /// Throws settings_error naming the first field out of range.
+    void validate() const;
+};
+
+struct path_result {
+    synthesis_result walk;     ///< the motion and its log
+    double mean_distance = 0;  ///< over the walk's frames, from the path at the same arc length, file units
+    double largest_distance = 0;  ///< the same, the largest
+    double end_distance = 0;      ///< from the walk's last pelvis position to the path's end
+    double final_facing =
+        0;  ///< the way the walk travels at its end, radians like path_settings::final_facing
+    std::uint64_t expansions = 0;  ///< edges expanded by all the searches
+    int searches = 0;
+    double seconds = 0;  ///< time the searches took (wall clock; not in any output file)
+};
+
+/// Walks along `path`: the character starts at its first point travelling along its first
+/// segment; a walk's error is the sum over its frames of the squared distance between its pelvis
+/// on the floor and the path point at the same arc length, and it halts when its arc length
+/// reaches the path's. Each search optimizes a horizon by branch and bound (a walk is dropped as
+/// soon as its error passes the best whole walk's), keeps its first commit_seconds, and goes on
+/// from there, so a long path costs time in proportion to its length. The same inputs give the
+/// same walk. Throws settings_error for bad settings, input_error when no walk can follow the
+/// path (no clip matches `only`, or the walk never reaches the path's end).
+path_result follow_path(const motion_graph& graph, const std::vector<clip>& clips, const floor_path& path,
+                        const path_settings& settings);
+
+/// Scores walks along a path as follow_path's searches do, for comparing walks and for checking
+/// the search against every walk: the sum over the walk's frames of the squared distance from the
+/// path, plus the facing cost when it reaches the path's end.
+class path_scorer {
+  public:
+    struct score {
+        double error = 0;
+        int frames = 0;         ///< played before it stopped
+        bool complete = false;  ///< it stopped because its arc length reached the path's
+    };
+    path_scorer(const motion_graph& graph, const std::vector<clip>& clips, const floor_path& path,
+                const path_settings& settings);
+    ~path_scorer();
+    /// Plays `edges` (each leaving the node the one before arrives at) from `start_node` placed on
+    /// the path's start, as the first search places it, stopping at the path's end or after
+    /// `most_frames` frames. Throws std::invalid_argument for edges that do not join.
+    score operator()(int start_node, const std::vector<int>& edges, int most_frames) const;
+
+  private:
+    struct state;
+    std::unique_ptr<state> state_;
+};
+
+/// Reaches `goal` (x, z) from the origin: follow_path along the straight line to it, starting
+/// whichever way the best start node's walk goes, with final_facing if asked.
+path_result reach_goal(const motion_graph& graph, const std::vector<clip>& clips, const Eigen::Vector2d& goal,
+                       const path_settings& settings);
+
+}  // namespace motion

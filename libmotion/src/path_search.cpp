@@ -1,0 +1,573 @@
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <motion/blend.hpp>
+#include <motion/files.hpp>
+#include <motion/input_error.hpp>
+#include <motion/kinematics.hpp>
+#include <motion/limits.hpp>
+#include <motion/path_search.hpp>
+#include <motion/settings_error.hpp>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <stdexcept>
+
+#include "json_input.hpp"
+
+namespace motion {
+namespace {
+
+/// Whether `name` matches the glob `pattern` (`*` any run, `?` any one character).
+bool glob_match(std::string_view pattern, std::string_view name) {
+    std::size_t p = 0, n = 0, star = std::string_view::npos, resume = 0;
+    while (n < name.size()) {
+        if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == name[n])) {
+            ++p;
+            ++n;
+        } else if (p < pattern.size() && pattern[p] == '*') {
+            star = p++;
+            resume = n;
+        } else if (star != std::string_view::npos) {
+            p = star + 1;
+            n = ++resume;
+        } else {
+            return false;
+        }
+    }
+    while (p < pattern.size() && pattern[p] == '*') ++p;
+    return p == pattern.size();
+}
+
+/// The path with its arc length: the point at any distance along it.
+class arc_path {
+  public:
+    explicit arc_path(const floor_path& points) : points_(points), lengths_{0} {
+        for (std::size_t k = 1; k < points.size(); ++k)
+            lengths_.push_back(lengths_.back() + (points[k] - points[k - 1]).norm());
+    }
+    double length() const { return lengths_.back(); }
+    /// `segment` is where to begin looking and becomes the segment found: a walk's arc length only
+    /// grows, so it rarely moves.
+    Eigen::Vector2d at(double s, std::size_t& segment) const {
+        if (s <= 0) return points_.front();
+        if (s >= length()) return points_.back();
+        std::size_t k = std::clamp<std::size_t>(segment, 1, lengths_.size() - 1);
+        while (k > 1 && lengths_[k - 1] > s) --k;
+        while (lengths_[k] <= s) ++k;
+        segment = k;
+        const double span = lengths_[k] - lengths_[k - 1];
+        const double u = span > 0 ? (s - lengths_[k - 1]) / span : 0;
+        return points_[k - 1] + u * (points_[k] - points_[k - 1]);
+    }
+    /// The direction of the first segment with any length.
+    Eigen::Vector2d start_direction() const {
+        for (std::size_t k = 1; k < points_.size(); ++k)
+            if ((points_[k] - points_[0]).norm() > 0) return (points_[k] - points_[0]).normalized();
+        return {0, 1};
+    }
+
+  private:
+    floor_path points_;
+    std::vector<double> lengths_;
+};
+
+Eigen::Vector2d on_floor(const Eigen::Vector3d& p) {
+    return {p.x(), p.z()};
+}
+
+Eigen::Vector2d placed(const floor_alignment& where, const Eigen::Vector2d& p) {
+    const Eigen::Vector3d moved = where.apply({p.x(), 0, p.y()});
+    return {moved.x(), moved.z()};
+}
+
+/// The angle of a floor direction, radians about the vertical from +Z toward +X.
+double heading_of(const Eigen::Vector2d& d) {
+    return std::atan2(d.x(), d.y());
+}
+
+/// What each edge does to the pelvis, in the frame of the placement it starts from: its path on
+/// the floor, the same path with the sway of each step averaged out (the way it travels, whose
+/// length is the walk's arc length), and how it moves the placement (the identity for a clip edge).
+struct edge_motion {
+    std::vector<Eigen::Vector2d> pelvis;
+    std::vector<Eigen::Vector2d> travel;
+    floor_alignment moves;
+    bool allowed = true;
+};
+
+/// The pelvis on the floor averaged over a second around each frame (a gait cycle, so the side to
+/// side sway of the steps cancels), the window shrinking at the clip's ends to stay centred.
+/// Without it the sway adds a few percent to the arc length and a long walk falls behind its path.
+std::vector<Eigen::Vector2d> travel_of(const std::vector<Eigen::Vector2d>& pelvis, double frame_time) {
+    const int n = static_cast<int>(pelvis.size());
+    const int half = std::max(0, static_cast<int>(std::lround(0.5 / frame_time)));
+    std::vector<Eigen::Vector2d> sums{Eigen::Vector2d::Zero()};
+    for (const auto& p : pelvis) sums.push_back(sums.back() + p);
+    std::vector<Eigen::Vector2d> travel;
+    for (int f = 0; f < n; ++f) {
+        const int reach = std::min({half, f, n - 1 - f});
+        travel.push_back((sums[f + reach + 1] - sums[f - reach]) / (2 * reach + 1));
+    }
+    return travel;
+}
+
+std::vector<edge_motion> edge_motions(const motion_graph& g, const std::vector<clip>& clips,
+                                      const std::string& only) {
+    const int pelvis = find_pelvis(clips.front());
+    std::vector<std::vector<Eigen::Vector2d>> tracks, travels;
+    for (const auto& c : clips) {
+        std::vector<Eigen::Vector2d> track;
+        for (int f = 0; f < c.frames; ++f)
+            track.push_back(on_floor(point_world_transform(c, f, pelvis).position));
+        travels.push_back(travel_of(track, c.frame_time));
+        tracks.push_back(std::move(track));
+    }
+    const auto at = [](const std::vector<Eigen::Vector2d>& track, double t) {
+        const int before = std::clamp(static_cast<int>(std::floor(t)), 0, static_cast<int>(track.size()) - 1);
+        const int after = std::min(before + 1, static_cast<int>(track.size()) - 1);
+        const double u = std::clamp(t - before, 0.0, 1.0);
+        return Eigen::Vector2d((1 - u) * track[before] + u * track[after]);
+    };
+    std::vector<bool> allowed_clip;
+    for (const auto& c : g.clips) allowed_clip.push_back(only.empty() || glob_match(only, c.name));
+    std::vector<edge_motion> motions(g.edges.size());
+    for (std::size_t e = 0; e < g.edges.size(); ++e) {
+        const graph_edge& edge = g.edges[e];
+        auto& m = motions[e];
+        if (edge.kind == edge_kind::clip) {
+            const graph_node& from = g.nodes[edge.from];
+            for (int f = from.frame; f < g.nodes[edge.to].frame; ++f) {
+                m.pelvis.push_back(tracks[from.clip][f]);
+                m.travel.push_back(travels[from.clip][f]);
+            }
+            m.allowed = allowed_clip[from.clip];
+            continue;
+        }
+        // A blend's pelvis is the weighted pelvis of the source and of the target placed by the
+        // alignment: the placement is affine, so it can be applied after blending.
+        const graph_transition& t = g.transitions[edge.transition];
+        const auto blended = [&](const auto& per_clip, const blend_sample& s) {
+            return Eigen::Vector2d(s.weight * at(per_clip[t.candidate.from_clip], s.a) +
+                                   (1 - s.weight) *
+                                       placed(t.alignment, at(per_clip[t.candidate.to_clip], s.b)));
+        };
+        for (const auto& s : blend_samples(t.curve)) {
+            m.pelvis.push_back(blended(tracks, s));
+            m.travel.push_back(blended(travels, s));
+        }
+        m.moves = t.alignment;
+        m.allowed = allowed_clip[t.candidate.from_clip] && allowed_clip[t.candidate.to_clip];
+    }
+    return motions;
+}
+
+/// A floor placement as the matrix and shift it applies, so that placing a point needs no trigonometry.
+struct floor_placement {
+    Eigen::Matrix2d turn = Eigen::Matrix2d::Identity();
+    Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+
+    floor_placement() = default;
+    explicit floor_placement(const floor_alignment& a) : shift(a.x0, a.z0) {
+        // R_y(theta) on (x, z): x' = cos x + sin z, z' = -sin x + cos z.
+        const double c = std::cos(a.theta), s = std::sin(a.theta);
+        turn << c, s, -s, c;
+    }
+    Eigen::Vector2d operator()(const Eigen::Vector2d& p) const { return turn * p + shift; }
+};
+
+/// Where a walk stands between edges.
+struct walk_state {
+    int node = 0;
+    floor_alignment placement;
+    floor_placement placing;
+    std::size_t segment = 1;            ///< of the path, where the walk's arc length is
+    double arc = 0;                     ///< the length of the way travelled so far
+    Eigen::Vector2d last{0, 0};         ///< where the travel is
+    Eigen::Vector2d last_pelvis{0, 0};  ///< where the pelvis is
+    bool started = false;
+    int frames = 0;
+    /// The travel over the last frames, oldest first once full: the way the walk goes.
+    std::array<Eigen::Vector2d, 16> recent{};
+    int recorded = 0;
+
+    void record(const Eigen::Vector2d& p) {
+        recent[recorded % recent.size()] = p;
+        ++recorded;
+    }
+    /// The way it travels, radians about the vertical from +Z toward +X.
+    double heading() const {
+        if (recorded < 2) return 0;
+        const Eigen::Vector2d oldest =
+            recent[recorded < static_cast<int>(recent.size()) ? 0 : recorded % recent.size()];
+        return heading_of(last - oldest);
+    }
+};
+
+/// The best walk of a search: its edges, its error, whether it reached the path's end.
+struct search_outcome {
+    int start = 0;  ///< which of the starting states it begins from
+    std::vector<int> edges;
+    double error = std::numeric_limits<double>::infinity();
+    bool complete = false;
+};
+
+class path_searcher {
+  public:
+    path_searcher(const motion_graph& g, const std::vector<edge_motion>& motions, const arc_path& path,
+                  const path_settings& settings)
+        : graph_(g), motions_(motions), path_(path), settings_(settings), out_(g.out_edges()) {}
+
+    std::uint64_t expansions() const { return expansions_; }
+
+    /// Branch and bound over walks from any of `starts` (all at the same frame) for `horizon`
+    /// frames. A `seed` (a start and edges from it, such as the part of the last search's best walk
+    /// that was not kept) is played first and extended to the horizon: its error bounds the search
+    /// from the first step, where the first dive alone would bound it a hundred times looser.
+    search_outcome search(std::span<const walk_state> starts, int horizon,
+                          const search_outcome* seed = nullptr) {
+        best_ = {};
+        horizon_ = starts.front().frames + horizon;
+        budget_ = settings_.max_expansions;
+        if (seed) play(starts, *seed);
+        std::vector<int> edges;
+        descend(starts, -1, 0, edges);
+        return best_;
+    }
+
+    /// Plays one edge from `state`: the state after it, adding each frame's squared distance to
+    /// `error`, stopping at `horizon` frames or at the path's end (then `complete`). With
+    /// `distances`, each frame's distance is appended.
+    walk_state advance(const walk_state& state, int e, double& error, bool& complete, int horizon,
+                       std::vector<double>* distances = nullptr) const {
+        walk_state next = state;
+        const edge_motion& m = motions_[e];
+        for (std::size_t k = 0; k < m.pelvis.size(); ++k) {
+            const Eigen::Vector2d way = next.placing(m.travel[k]);
+            if (next.started) next.arc += (way - next.last).norm();
+            next.started = true;
+            next.last = way;
+            next.record(way);
+            next.last_pelvis = next.placing(m.pelvis[k]);
+            const double d = (next.last_pelvis - path_.at(next.arc, next.segment)).norm();
+            error += d * d;
+            if (distances) distances->push_back(d);
+            ++next.frames;
+            if (next.arc >= path_.length()) {
+                complete = true;
+                break;
+            }
+            if (next.frames >= horizon) break;
+        }
+        if (graph_.edges[e].kind == edge_kind::transition) {
+            next.placement = next.placement.after(m.moves);
+            next.placing = floor_placement(next.placement);
+        }
+        next.node = graph_.edges[e].to;
+        return next;
+    }
+
+    /// The cost of ending a walk at `state`: how far it faces from the asked facing.
+    double ending_cost(const walk_state& state) const {
+        if (!settings_.final_facing) return 0;
+        const double off = std::remainder(state.heading() - *settings_.final_facing, 2 * std::numbers::pi);
+        return settings_.facing_weight * off * off;
+    }
+
+  private:
+    struct step {
+        int start;
+        int edge;
+        double error;
+        bool complete;
+        walk_state state;
+    };
+
+    /// Tries the ways out of `state` best first, so that the first whole walk found is a good one
+    /// and bounds the rest of the search tightly.
+    /// Plays `seed` from its start, then the best next edge at each node, to the horizon or the
+    /// path's end: the first best walk.
+    void play(std::span<const walk_state> starts, const search_outcome& seed) {
+        walk_state state = starts[seed.start];
+        double error = 0;
+        bool complete = false;
+        std::vector<int> edges;
+        while (!complete && state.frames < horizon_ && budget_ > 0) {
+            std::optional<step> chosen;
+            const bool seeded = edges.size() < seed.edges.size();
+            for (const int e : out_[state.node]) {
+                if (!motions_[e].allowed || (seeded && e != seed.edges[edges.size()]) || budget_ == 0)
+                    continue;
+                --budget_;
+                ++expansions_;
+                step s{seed.start, e, error, false, {}};
+                s.state = advance(state, e, s.error, s.complete, horizon_);
+                if (!chosen || s.error < chosen->error) chosen = std::move(s);
+            }
+            if (!chosen) return;
+            edges.push_back(chosen->edge);
+            error = chosen->error;
+            complete = chosen->complete;
+            state = chosen->state;
+        }
+        if (complete || state.frames >= horizon_)
+            best_ = {seed.start, edges, error + (complete ? ending_cost(state) : 0), complete};
+    }
+
+    /// `start` is the walk's starting state, or -1 at the root, where `from` holds them all.
+    void descend(std::span<const walk_state> from, int start, double error, std::vector<int>& edges) {
+        std::vector<step> steps;
+        for (std::size_t k = 0; k < from.size(); ++k) {
+            for (const int e : out_[from[k].node]) {
+                if (!motions_[e].allowed) continue;
+                if (budget_ == 0) break;
+                --budget_;
+                ++expansions_;
+                step s{start < 0 ? static_cast<int>(k) : start, e, error, false, {}};
+                s.state = advance(from[k], e, s.error, s.complete, horizon_);
+                if (s.error < best_.error) steps.push_back(std::move(s));
+            }
+        }
+        const int frames = from.front().frames;
+        std::stable_sort(steps.begin(), steps.end(), [&](const step& a, const step& b) {
+            return (a.error - error) * (b.state.frames - frames) <
+                   (b.error - error) * (a.state.frames - frames);
+        });
+        for (const step& s : steps) {
+            if (s.error >= best_.error) continue;
+            edges.push_back(s.edge);
+            if (s.complete || s.state.frames >= horizon_) {
+                const double total = s.error + (s.complete ? ending_cost(s.state) : 0);
+                if (total < best_.error) best_ = {s.start, edges, total, s.complete};
+            } else {
+                descend({&s.state, 1}, s.start, s.error, edges);
+            }
+            edges.pop_back();
+        }
+    }
+
+    const motion_graph& graph_;
+    const std::vector<edge_motion>& motions_;
+    const arc_path& path_;
+    const path_settings& settings_;
+    std::vector<std::vector<int>> out_;
+    search_outcome best_;
+    int horizon_ = 0;
+    std::uint64_t budget_ = 0;
+    std::uint64_t expansions_ = 0;
+};
+
+/// The placement that puts `node`'s pelvis on the path's first point, travelling along its first
+/// segment (the way the pelvis goes over its first half second).
+floor_alignment start_placement(const motion_graph& g, const std::vector<clip>& clips, int node,
+                                const arc_path& path, const floor_path& points) {
+    const graph_node& n = g.nodes[node];
+    const clip& c = clips[n.clip];
+    const int pelvis = find_pelvis(c);
+    const int later = std::min(c.frames - 1, n.frame + static_cast<int>(std::lround(0.5 / c.frame_time)));
+    const Eigen::Vector2d here = on_floor(point_world_transform(c, n.frame, pelvis).position);
+    const Eigen::Vector2d d = on_floor(point_world_transform(c, later, pelvis).position) - here;
+    const Eigen::Vector2d u = path.start_direction();
+    // R(theta) turns a floor direction by -theta (alignment.hpp): theta = angle(d) - angle(u).
+    floor_alignment where{d.norm() > 1e-9 ? std::atan2(d.y(), d.x()) - std::atan2(u.y(), u.x()) : 0.0, 0, 0};
+    where.theta = std::remainder(where.theta, 2 * std::numbers::pi);
+    const Eigen::Vector2d turned = placed(where, here);
+    where.x0 = points.front().x() - turned.x();
+    where.z0 = points.front().y() - turned.y();
+    return where;
+}
+
+}  // namespace
+
+floor_path parse_floor_path(std::string_view text, const std::string& source) {
+    const detail::json_document document(text, source);
+    const detail::json_field root(document);
+    root.allow_only({"points"});
+    floor_path path;
+    for (const auto& point : root.member("points", "an array of [x, z] points").items(2, 1'000'000)) {
+        const auto xz = point.items(2, 2);
+        path.emplace_back(xz[0].number(-1e9, 1e9), xz[1].number(-1e9, 1e9));
+    }
+    if (arc_path(path).length() <= 0)
+        root.member("points").fail("every point is at one place: the path has no length");
+    return path;
+}
+
+floor_path load_floor_path(const std::filesystem::path& path) {
+    return parse_floor_path(read_text_file(path), path.string());
+}
+
+void path_settings::validate() const {
+    const auto require = [](bool ok, const char* field, const std::string& must) {
+        if (!ok) throw settings_error(field, "must be " + must);
+    };
+    require(std::isfinite(horizon_seconds) && horizon_seconds > 0 && horizon_seconds <= 60, "horizon_seconds",
+            "in (0, 60]");
+    require(std::isfinite(commit_seconds) && commit_seconds > 0 && commit_seconds <= horizon_seconds,
+            "commit_seconds", "in (0, horizon_seconds]");
+    require(max_expansions >= 1, "max_expansions", "at least 1");
+    require(!start_node || *start_node >= 0, "start_node", "a node's index");
+    require(!final_facing || std::isfinite(*final_facing), "final_facing", "a finite angle");
+    require(std::isfinite(facing_weight) && facing_weight >= 0, "facing_weight", "a number >= 0");
+    playing.validate();
+}
+
+path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, const floor_path& points,
+                        const path_settings& settings) {
+    settings.validate();
+    const auto began = std::chrono::steady_clock::now();
+    if (clips.empty() || g.nodes.empty()) throw input_error("graph", "the graph has nothing to walk");
+    if (points.size() < 2) throw input_error("path", "points: expected at least 2 points");
+    const arc_path path(points);
+    const std::vector<edge_motion> motions = edge_motions(g, clips, settings.only);
+    const double frame_time = clips.front().frame_time;
+    path_searcher searcher(g, motions, path, settings);
+    const int horizon = std::max(1, static_cast<int>(std::lround(settings.horizon_seconds / frame_time)));
+    const int commit = std::max(1, static_cast<int>(std::lround(settings.commit_seconds / frame_time)));
+    const auto out = g.out_edges();
+    const auto can_start = [&](int node) {
+        return std::any_of(out[node].begin(), out[node].end(), [&](int e) { return motions[e].allowed; });
+    };
+
+    // The start: the node asked for, or, for the first search, every node with a way out, each
+    // placed on the path's start; that search's best walk picks one.
+    path_result result;
+    std::vector<walk_state> starts;
+    for (int node = 0; node < static_cast<int>(g.nodes.size()); ++node) {
+        if (settings.start_node ? node != *settings.start_node : !can_start(node)) continue;
+        const floor_alignment placement = start_placement(g, clips, node, path, points);
+        starts.push_back({node, placement, floor_placement(placement)});
+    }
+    if (settings.start_node && (starts.empty() || !can_start(*settings.start_node)))
+        throw settings_error("start_node", "is not a node with a way out the search may take");
+    if (starts.empty())
+        throw input_error("graph", "no clip matches '" + settings.only + "' with a way out to walk");
+
+    walk_log log;
+    log.frame_time = frame_time;
+    walk_state state;
+    std::vector<double> distances;
+    bool complete = false;
+    // A walk that has not reached the path's end after a minute plus the time to go its length at
+    // 10 % of a length unit per second (10 cm/s on a 1 m leg) never will.
+    const double unit = auto_length_unit(clips.front().skeleton, find_pelvis(clips.front()));
+    const int most_frames = static_cast<int>(std::min<double>(
+        process_input_limits().max_frames, (60 + path.length() / (0.1 * unit)) / frame_time));
+    // The first search deepens a second at a time, each seeded by the one before, so that even
+    // it starts from a good bound.
+    search_outcome o;
+    const int second = std::max(1, static_cast<int>(std::lround(1 / frame_time)));
+    for (int reach = std::min(second, horizon);; reach = std::min(reach + second, horizon)) {
+        o = searcher.search(starts, reach, o.edges.empty() ? nullptr : &o);
+        ++result.searches;
+        if (o.edges.empty() || reach == horizon) break;
+    }
+    if (o.edges.empty())
+        throw input_error("graph", "no walk from the start nodes reaches the search's horizon");
+    state = starts[o.start];
+    log.start_node = state.node;
+    log.start_placement = state.placement;
+    while (true) {
+        const std::size_t segments_before = log.segments.size();
+        // Keep the first commit frames of the best walk (all of it when it completes).
+        int kept = 0;
+        for (const int e : o.edges) {
+            double error = 0;
+            const int before = state.frames;
+            state = searcher.advance(state, e, error, complete, std::numeric_limits<int>::max(), &distances);
+            walk_segment segment;
+            segment.edge = e;
+            segment.kind = g.edges[e].kind;
+            segment.output_begin = before;
+            segment.output_end = state.frames;
+            log.segments.push_back(segment);
+            kept += state.frames - before;
+            if (complete || (kept >= commit && !o.complete)) break;
+        }
+        // What was not kept seeds the next search.
+        o.edges.erase(o.edges.begin(),
+                      o.edges.begin() + static_cast<std::ptrdiff_t>(log.segments.size() - segments_before));
+        o.start = 0;
+        if (complete) break;
+        if (state.frames > most_frames)
+            throw input_error("path", "the walk did not reach the path's end in " +
+                                          std::to_string(most_frames) + " frames");
+        o = searcher.search({&state, 1}, horizon, &o);
+        ++result.searches;
+        if (o.edges.empty())
+            throw input_error("graph", "the walk meets a node with no way out the search may take");
+    }
+    log.frames = state.frames;
+    result.expansions = searcher.expansions();
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    result.walk = replay(g, clips, log, settings.playing);
+    double sum = 0;
+    for (const double d : distances) {
+        sum += d;
+        result.largest_distance = std::max(result.largest_distance, d);
+    }
+    result.mean_distance = distances.empty() ? 0 : sum / static_cast<double>(distances.size());
+    result.end_distance = (state.last_pelvis - points.back()).norm();
+    result.final_facing = state.heading();
+    return result;
+}
+
+struct path_scorer::state {
+    const motion_graph& graph;
+    const std::vector<clip>& clips;
+    floor_path points;
+    arc_path path;
+    std::vector<edge_motion> motions;
+    path_searcher searcher;
+
+    state(const motion_graph& g, const std::vector<clip>& c, const floor_path& p,
+          const path_settings& settings)
+        : graph(g),
+          clips(c),
+          points(p),
+          path(p),
+          motions(edge_motions(g, c, settings.only)),
+          searcher(g, motions, path, settings) {}
+};
+
+path_scorer::path_scorer(const motion_graph& graph, const std::vector<clip>& clips, const floor_path& path,
+                         const path_settings& settings) {
+    settings.validate();
+    if (clips.empty() || graph.nodes.empty()) throw input_error("graph", "the graph has nothing to walk");
+    if (path.size() < 2) throw input_error("path", "points: expected at least 2 points");
+    state_ = std::make_unique<state>(graph, clips, path, settings);
+}
+
+path_scorer::~path_scorer() = default;
+
+path_scorer::score path_scorer::operator()(int start_node, const std::vector<int>& edges,
+                                           int most_frames) const {
+    const motion_graph& g = state_->graph;
+    if (start_node < 0 || static_cast<std::size_t>(start_node) >= g.nodes.size())
+        throw std::invalid_argument("path_scorer: no node " + std::to_string(start_node));
+    const floor_alignment placement =
+        start_placement(g, state_->clips, start_node, state_->path, state_->points);
+    walk_state at{start_node, placement, floor_placement(placement)};
+    score result;
+    for (const int e : edges) {
+        if (e < 0 || static_cast<std::size_t>(e) >= g.edges.size() || g.edges[e].from != at.node)
+            throw std::invalid_argument("path_scorer: edge " + std::to_string(e) + " does not leave node " +
+                                        std::to_string(at.node));
+        if (result.complete || at.frames >= most_frames) break;
+        at = state_->searcher.advance(at, e, result.error, result.complete, most_frames);
+    }
+    result.frames = at.frames;
+    if (result.complete) result.error += state_->searcher.ending_cost(at);
+    return result;
+}
+
+path_result reach_goal(const motion_graph& g, const std::vector<clip>& clips, const Eigen::Vector2d& goal,
+                       const path_settings& settings) {
+    if (!goal.allFinite() || goal.norm() == 0)
+        throw settings_error("goal", "must be a finite point other than the origin");
+    return follow_path(g, clips, {Eigen::Vector2d::Zero(), goal}, settings);
+}
+
+}  // namespace motion

@@ -1,0 +1,314 @@
+// Walks that follow a path or reach a goal: the error terms, the branch and bound against every
+// walk, the incremental commit, the halting rule and PATH.json.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+#include <motion/bvh.hpp>
+#include <motion/graph_builder.hpp>
+#include <motion/input_error.hpp>
+#include <motion/kinematics.hpp>
+#include <motion/path_search.hpp>
+#include <motion/resample.hpp>
+#include <motion/settings_error.hpp>
+#include <numbers>
+
+#include "procedural_walk.hpp"
+#include "test_data.hpp"
+
+namespace {
+
+using Catch::Matchers::Contains;
+
+/// A procedural walk along +Z with the hips' side to side sway taken out, so that its pelvis
+/// moves along a straight line at constant speed.
+motion::clip straight_walk(double speed, double seconds) {
+    motion::clip c = walkgen::make_walk({.speed = speed, .seconds = seconds}, "straight");
+    const int pelvis = motion::find_pelvis(c);
+    for (int f = 0; f < c.frames; ++f) c.translations_at(f)[pelvis].x() = 0;
+    return c;
+}
+
+/// A graph of one clip and no transitions: one clip edge from its first frame to its last.
+motion::motion_graph one_clip_graph(const motion::clip& c) {
+    return motion::assemble_graph(motion::default_metric(), {{c.name, "", c.frames, c.frame_time}}, {});
+}
+
+/// A small graph with choices: straight, left and right turning procedural walks.
+struct small_graph {
+    std::vector<motion::clip> clips;
+    motion::motion_graph graph;
+};
+
+const small_graph& turning_walks() {
+    static const small_graph made = [] {
+        small_graph s;
+        s.clips.push_back(walkgen::make_walk({.speed = 1.3, .seconds = 3}, "straight"));
+        s.clips.push_back(walkgen::make_walk({.speed = 1.2, .turn_rate = 40, .seconds = 3}, "left"));
+        s.clips.push_back(walkgen::make_walk({.speed = 1.2, .turn_rate = -40, .seconds = 3}, "right"));
+        s.graph = motion::build_motion_graph(s.clips, motion::default_metric(), {}).graph;
+        return s;
+    }();
+    return made;
+}
+
+/// An arc of `length` turning at `degrees_per_metre` (positive: toward +X) from the origin along +Z.
+motion::floor_path arc(double length, double degrees_per_metre, int pieces = 40) {
+    motion::floor_path path{{0, 0}};
+    double heading = 0;
+    const double step = length / pieces;
+    for (int k = 0; k < pieces; ++k) {
+        heading += degrees_per_metre * std::numbers::pi / 180 * step / 100;
+        path.push_back(path.back() + step * Eigen::Vector2d(std::sin(heading), std::cos(heading)));
+    }
+    return path;
+}
+
+std::vector<int> edges_of(const motion::walk_log& log) {
+    std::vector<int> edges;
+    for (const auto& s : log.segments) edges.push_back(s.edge);
+    return edges;
+}
+
+}  // namespace
+
+TEST_CASE("PATH.json holds two or more finite points of [x, z], and a bad one names the field", "[path]") {
+    const auto path = motion::parse_floor_path(R"({"points": [[0, 0], [0, 100], [50.5, -2e2]]})", "p.json");
+    REQUIRE(path.size() == 3);
+    CHECK(path[2] == Eigen::Vector2d(50.5, -200));
+    const auto fails = [](const std::string& text, const std::string& expected) {
+        INFO(text);
+        CHECK_THROWS_WITH(motion::parse_floor_path(text, "p.json"), Contains(expected));
+    };
+    fails("", "p.json:1:1");
+    fails("{}", "points: missing");
+    fails(R"({"points": {"x": 0}})", "points: expected an array");
+    fails(R"({"points": [[0, 0]]})", "p.json:1:12: points: expected 2 to 1000000 items, found 1");
+    fails(R"({"points": [[0, 0], [1, NaN]]})", "p.json:1:25: not valid JSON");
+    fails(R"({"points": [[0, 0], [1, 1e999]]})", "p.json:1:25: the number 1e999 is beyond the range");
+    fails(R"({"points": [[0, 0], [1, 2, 3]]})", "points[1]: expected 2 items, found 3");
+    fails(R"({"points": [[0, 0], ["1", 2]]})", "points[1][0]: expected a number");
+    fails(R"({"points": [[3, 4], [3, 4]]})", "points: every point is at one place");
+    fails(R"({"points": [[0, 0], [0, 1]], "speed": 2})", "speed: unknown field");
+}
+
+TEST_CASE("path settings name the field that is out of range", "[path]") {
+    const auto fails = [](const std::function<void(motion::path_settings&)>& change,
+                          const std::string& field) {
+        motion::path_settings s;
+        change(s);
+        try {
+            s.validate();
+            FAIL("no error for " << field);
+        } catch (const motion::settings_error& e) {
+            CHECK(e.field() == field);
+        }
+    };
+    fails([](auto& s) { s.horizon_seconds = 0; }, "horizon_seconds");
+    fails([](auto& s) { s.horizon_seconds = std::nan(""); }, "horizon_seconds");
+    fails([](auto& s) { s.commit_seconds = 6; }, "commit_seconds");
+    fails([](auto& s) { s.max_expansions = 0; }, "max_expansions");
+    fails([](auto& s) { s.final_facing = INFINITY; }, "final_facing");
+    fails([](auto& s) { s.facing_weight = -1; }, "facing_weight");
+    CHECK_NOTHROW(motion::path_settings{}.validate());
+}
+
+TEST_CASE("a straight walk along a straight path is on it, and halts where its arc length reaches the path's",
+          "[path]") {
+    const double speed = 130;  // cm/s
+    const motion::clip c = straight_walk(speed / 100, 4);
+    const auto g = one_clip_graph(c);
+    motion::path_settings settings;
+    settings.playing.foot_lock = false;
+    for (const double turn : {0.0, 90.0, -135.0}) {
+        INFO("path heading " << turn);
+        const double a = turn * std::numbers::pi / 180;
+        const Eigen::Vector2d along(std::sin(a), std::cos(a));
+        const auto r =
+            motion::follow_path(g, {c}, {{10, 20}, Eigen::Vector2d(10, 20) + 200 * along}, settings);
+        // Frame f is f * speed * dt along; the walk halts at the first frame at or past 200, where
+        // the path's point is its end: the only frame off the path.
+        const double per_frame = speed * c.frame_time;
+        const int frames = static_cast<int>(std::ceil(200 / per_frame - 1e-9)) + 1;
+        CHECK(r.walk.log.frames == frames);
+        const double past = (frames - 1) * per_frame - 200;
+        CHECK(r.largest_distance == Approx(past).epsilon(1e-6));
+        CHECK(r.mean_distance == Approx(past / frames).epsilon(1e-6));
+        CHECK(r.end_distance == Approx(past).epsilon(1e-6));
+        CHECK(std::abs(std::remainder(r.final_facing - a, 2 * std::numbers::pi)) < 1e-6);
+        // The output starts on the first point and goes along the path.
+        const auto world = motion::forward_kinematics(r.walk.motion);
+        const int pelvis = motion::find_pelvis(r.walk.motion);
+        const Eigen::Vector3d first = world.positions_at(0)[pelvis], later = world.positions_at(30)[pelvis];
+        CHECK(std::hypot(first.x() - 10, first.z() - 20) < 1e-6);
+        CHECK((Eigen::Vector2d(later.x() - first.x(), later.z() - first.z()).normalized() - along).norm() <
+              1e-6);
+    }
+}
+
+TEST_CASE("past a corner, a walk that cannot turn is off by sqrt(2) times its way past it", "[path]") {
+    const double speed = 130;
+    const motion::clip c = straight_walk(speed / 100, 4);
+    const auto g = one_clip_graph(c);
+    motion::path_settings settings;
+    settings.playing.foot_lock = false;
+    const motion::floor_path corner{{0, 0}, {0, 100}, {100, 100}};
+    const auto r = motion::follow_path(g, {c}, corner, settings);
+    // At arc length s the walk is at (0, s) and the path at (s - 100, 100), up to its end.
+    const double per_frame = speed * c.frame_time;
+    double sum = 0, sum_squares = 0, largest = 0;
+    for (int f = 0; f < r.walk.log.frames; ++f) {
+        const double s = f * per_frame;
+        const double d = s > 100 ? std::hypot(std::min(s, 200.0) - 100, s - 100) : 0;
+        sum += d;
+        sum_squares += d * d;
+        largest = std::max(largest, d);
+    }
+    CHECK(r.mean_distance == Approx(sum / r.walk.log.frames).epsilon(1e-6));
+    CHECK(r.largest_distance == Approx(largest).epsilon(1e-6));
+    const double last = (r.walk.log.frames - 1) * per_frame;
+    CHECK(r.end_distance == Approx(std::hypot(100.0, last - 100)).epsilon(1e-6));
+    const motion::path_scorer score(g, {c}, corner, settings);
+    const auto scored = score(r.walk.log.start_node, edges_of(r.walk.log), 1'000'000);
+    CHECK(scored.complete);
+    CHECK(scored.frames == r.walk.log.frames);
+    CHECK(scored.error == Approx(sum_squares).epsilon(1e-6));
+}
+
+TEST_CASE("branch and bound finds the walk with the least error of every walk", "[path]") {
+    const auto& [clips, g] = turning_walks();
+    REQUIRE(g.transitions.size() >= 4);
+    const auto out = g.out_edges();
+    motion::path_settings settings;
+    settings.horizon_seconds = 10;  // one search, to the path's end
+    settings.commit_seconds = 10;
+    settings.max_expansions = 100'000'000;
+    settings.playing.foot_lock = false;
+    const int horizon = static_cast<int>(std::lround(settings.horizon_seconds / clips.front().frame_time));
+    for (const double turning : {-30.0, 25.0}) {
+        INFO("turning " << turning << " degrees per metre");
+        const motion::floor_path path = arc(250, turning);
+        const motion::path_scorer score(g, clips, path, settings);
+        // Every walk from every node, each until it reaches the path's end or the horizon.
+        double least = INFINITY;
+        std::vector<int> edges;
+        long walks = 0;
+        std::function<void(int, int)> every = [&](int start, int node) {
+            for (const int e : out[node]) {
+                edges.push_back(e);
+                const auto s = score(start, edges, horizon);
+                if (s.complete || s.frames >= horizon) {
+                    least = std::min(least, s.error);
+                    ++walks;
+                } else {
+                    every(start, g.edges[e].to);
+                }
+                edges.pop_back();
+            }
+        };
+        for (int node = 0; node < static_cast<int>(g.nodes.size()); ++node) every(node, node);
+        INFO(walks << " walks");
+        REQUIRE(walks > 100);
+        const auto r = motion::follow_path(g, clips, path, settings);
+        const auto found = score(r.walk.log.start_node, edges_of(r.walk.log), horizon);
+        CHECK(found.complete);
+        CHECK(found.error == Approx(least).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("searches commit a part and go on: the walk joins up, halts at the end, costs time in proportion",
+          "[path]") {
+    const auto& [clips, g] = turning_walks();
+    motion::path_settings settings;
+    settings.playing.foot_lock = false;
+    std::vector<std::uint64_t> expansions;
+    for (const double length : {800.0, 1600.0}) {
+        INFO("length " << length);
+        motion::floor_path path = arc(length / 2, 20);
+        const motion::floor_path back = arc(length / 2, -20);
+        for (std::size_t k = 1; k < back.size(); ++k) {
+            // The second arc turns the other way from where the first ends.
+            const double h = std::atan2((path[40] - path[39]).x(), (path[40] - path[39]).y());
+            const Eigen::Rotation2Dd turn(-h);
+            path.push_back(path[40] + turn * back[k]);
+        }
+        const auto r = motion::follow_path(g, clips, path, settings);
+        const auto& log = r.walk.log;
+        REQUIRE(!log.segments.empty());
+        CHECK(log.segments.front().output_begin == 0);
+        CHECK(log.segments.back().output_end == log.frames);
+        for (std::size_t k = 1; k < log.segments.size(); ++k) {
+            CHECK(log.segments[k].output_begin == log.segments[k - 1].output_end);
+            CHECK(g.edges[log.segments[k].edge].from == g.edges[log.segments[k - 1].edge].to);
+        }
+        // Each search keeps at least half a second, so there are at most as many as half seconds.
+        CHECK(r.searches <= static_cast<int>(std::ceil(log.frames * log.frame_time / 0.5)) + 2);
+        CHECK(r.searches >= 4);
+        const motion::path_scorer score(g, clips, path, settings);
+        const auto scored = score(log.start_node, edges_of(log), 1'000'000);
+        CHECK(scored.complete);
+        CHECK(scored.frames == log.frames);
+        // One frame less and the walk has not reached the end.
+        CHECK_FALSE(score(log.start_node, edges_of(log), log.frames - 1).complete);
+        CHECK(std::sqrt(scored.error / log.frames) >= r.mean_distance - 1e-9);
+        CHECK(r.mean_distance < 50);  // 15 transitions follow it loosely, but follow it
+        expansions.push_back(r.expansions);
+    }
+    const double ratio = static_cast<double>(expansions[1]) / static_cast<double>(expansions[0]);
+    INFO("expansions " << expansions[0] << " then " << expansions[1]);
+    CHECK(ratio > 1.4);
+    CHECK(ratio < 2.8);
+}
+
+TEST_CASE("only clips that match, and a facing at the end, are terms of the same search", "[path]") {
+    const auto& [clips, g] = turning_walks();
+    motion::path_settings settings;
+    settings.playing.foot_lock = false;
+    settings.only = "l*";
+    const auto left = motion::follow_path(g, clips, arc(300, 15), settings);
+    for (const auto& s : left.walk.log.segments) {
+        CHECK(s.from_clip == 1);
+        CHECK(s.to_clip == 1);
+    }
+    settings.only = "nothing*";
+    CHECK_THROWS_WITH(motion::follow_path(g, clips, arc(300, 15), settings),
+                      Contains("no clip matches 'nothing*'"));
+
+    settings.only.clear();
+    const Eigen::Vector2d goal(0, 400);
+    const auto any_way = motion::reach_goal(g, clips, goal, settings);
+    settings.final_facing = std::numbers::pi / 4;
+    settings.facing_weight = 1e6;
+    const auto facing = motion::reach_goal(g, clips, goal, settings);
+    const auto off = [](double heading) {
+        return std::abs(std::remainder(heading - std::numbers::pi / 4, 2 * std::numbers::pi));
+    };
+    INFO("facing " << any_way.final_facing << " then " << facing.final_facing);
+    CHECK(off(facing.final_facing) < off(any_way.final_facing) - 0.1);
+    CHECK_THROWS_AS(motion::reach_goal(g, clips, {0, 0}, settings), motion::settings_error);
+}
+
+TEST_CASE("a goal 15 m away in any direction is reached within 30 cm, the same walk every time",
+          "[path][data]") {
+    std::vector<motion::clip> clips;
+    for (const char* name : {"walk_normal_004", "walk_normal_005", "walk-turn-left_normal_001",
+                             "walk-turn-right_normal_002", "run_normal_003"}) {
+        const auto path =
+            test_data::file(std::string("locomotion/bandai_namco_2_normal/dataset-2_") + name + ".bvh");
+        clips.push_back(motion::at_rate(motion::load_bvh(path), 30));
+    }
+    const auto g = motion::build_motion_graph(clips, motion::default_metric(), {}).graph;
+    motion::path_settings settings;
+    for (int degrees = 0; degrees < 360; degrees += 45) {
+        INFO(degrees << " degrees");
+        const double a = degrees * std::numbers::pi / 180;
+        const Eigen::Vector2d goal = 1500 * Eigen::Vector2d(std::sin(a), std::cos(a));
+        const auto r = motion::reach_goal(g, clips, goal, settings);
+        CHECK(r.end_distance < 30);
+        if (degrees == 45) {
+            const auto again = motion::reach_goal(g, clips, goal, settings);
+            CHECK(again.walk.motion.rotations == r.walk.motion.rotations);
+            CHECK(again.walk.motion.translations == r.walk.motion.translations);
+        }
+    }
+}
