@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <motion/bvh.hpp>
 #include <motion/files.hpp>
 #include <motion/graph_io.hpp>
@@ -15,7 +16,7 @@ namespace graphbuild {
 void add_path_command(CLI::App& app) {
     struct options {
         std::string graph, path, goal, out, log, clips_root, start_clip, only;
-        std::optional<double> facing_degrees;
+        std::optional<double> facing_degrees, start_facing_degrees;
         int start_frame = 0;
         bool no_foot_lock = false, json = false;
         motion::path_settings settings;
@@ -29,9 +30,15 @@ void add_path_command(CLI::App& app) {
         cmd->add_option("--path", opts->path, "PATH.json: {\"points\": [[x, z], ...]} in the clips' units");
     cmd->add_option("--goal", opts->goal, "X,Z: reach this point from the origin instead")->excludes(path);
     cmd->add_option("--facing", opts->facing_degrees, "Face this way at the end, degrees from +Z toward +X");
+    cmd->add_option("--start-facing", opts->start_facing_degrees,
+                    "Start travelling this way, degrees from +Z toward +X (default: along the path; "
+                    "with --goal, +Z)");
     cmd->add_option("--facing-weight", s.facing_weight,
                     "With --facing: file units² of path error a radian² of facing off costs (default 1e4)")
         ->check(CLI::Range(0.0, 1e12));
+    cmd->add_option("--turn-radius", s.goal_turn_radius,
+                    "With --goal: the radius of the first turn, in length units (default 1)")
+        ->check(CLI::Range(1e-3, 100.0));
     cmd->add_option("--only", opts->only, "Play only clips whose names match this glob, e.g. 'walk*'");
     cmd->add_option("--horizon", s.horizon_seconds, "Seconds each search looks ahead (default 5)")
         ->check(CLI::Range(1e-3, 60.0));
@@ -55,6 +62,8 @@ void add_path_command(CLI::App& app) {
         settings.playing.foot_lock = !opts->no_foot_lock;
         settings.only = opts->only;
         if (opts->facing_degrees) settings.final_facing = *opts->facing_degrees * std::numbers::pi / 180;
+        if (opts->start_facing_degrees)
+            settings.start_facing = *opts->start_facing_degrees * std::numbers::pi / 180;
         motion::refuse_clobbering({opts->graph, opts->path}, {opts->out, opts->log});
         const motion::motion_graph graph = motion::load_graph_json(opts->graph).graph;
         std::vector<std::filesystem::path> sources{opts->graph, opts->path};
@@ -89,8 +98,14 @@ void add_path_command(CLI::App& app) {
         try {
             settings.validate();
         } catch (const motion::settings_error& e) {
-            throw motion::settings_error(e.field() == "commit_seconds" ? "--commit" : "--" + e.field(),
-                                         e.message());
+            // The option that sets each field (playing's fields are not options here).
+            const std::map<std::string, std::string> option_of{
+                {"horizon_seconds", "--horizon"},       {"commit_seconds", "--commit"},
+                {"max_expansions", "--max-expansions"}, {"final_facing", "--facing"},
+                {"start_facing", "--start-facing"},     {"facing_weight", "--facing-weight"},
+                {"goal_turn_radius", "--turn-radius"}};
+            const auto option = option_of.find(e.field());
+            throw motion::settings_error(option == option_of.end() ? e.field() : option->second, e.message());
         }
         const auto clips = motion::load_graph_clips(graph, opts->graph, opts->clips_root);
         const motion::path_result r =

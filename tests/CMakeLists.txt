@@ -54,7 +54,7 @@ add_test(NAME package_consumer
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 
 if(MOTION_FUZZ)
-  foreach(target bvh metric graph votes)
+  foreach(target bvh metric graph votes path)
     add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -35,3 +35,7 @@ TEST_CASE("every kept graph JSON input reads, summarizes and walks, or gets an i
 TEST_CASE("every kept votes and plan input reads or gets an input_error", "[fuzz][perceptual]") {
     CHECK(replay("votes_corpus", fuzz_inputs::votes) > 10);
 }
+
+TEST_CASE("every kept PATH.json input reads and is walked, or gets an input_error", "[fuzz][path]") {
+    CHECK(replay("path_corpus", fuzz_inputs::path) > 10);
+}

@@ -288,18 +288,52 @@ TEST_CASE("only clips that match, and a facing at the end, are terms of the same
     CHECK_THROWS_AS(motion::reach_goal(g, clips, {0, 0}, settings), motion::settings_error);
 }
 
-TEST_CASE("a goal 15 m away in any direction is reached within 30 cm, the same walk every time",
-          "[path][data]") {
-    std::vector<motion::clip> clips;
-    for (const char* name : {"walk_normal_004", "walk_normal_005", "walk-turn-left_normal_001",
-                             "walk-turn-right_normal_002", "run_normal_003"}) {
-        const auto path =
-            test_data::file(std::string("locomotion/bandai_namco_2_normal/dataset-2_") + name + ".bvh");
-        clips.push_back(motion::at_rate(motion::load_bvh(path), 30));
+TEST_CASE("the route to a goal turns toward it on a circle, then goes straight to it", "[path]") {
+    for (const double degrees : {10.0, 90.0, -120.0, 180.0}) {
+        INFO(degrees << " degrees");
+        const double a = degrees * std::numbers::pi / 180;
+        const Eigen::Vector2d goal = 1000 * Eigen::Vector2d(std::sin(a), std::cos(a));
+        const double radius = 150;
+        const auto route = motion::route_to_goal(goal, 0, radius);
+        REQUIRE(route.size() >= 3);
+        CHECK(route.front() == Eigen::Vector2d::Zero());
+        CHECK(route.back() == goal);
+        // It leaves along +Z, on a circle through the origin centred to the goal's side.
+        CHECK(std::abs((route[1] - route[0]).normalized().x()) < 0.01);
+        CHECK((route[1] - route[0]).y() > 0);
+        const double side = goal.x() > 0 ? 1 : -1;  // goal straight behind: either side will do
+        const Eigen::Vector2d centre(side * radius, 0);
+        for (std::size_t k = 0; k + 1 < route.size(); ++k)
+            CHECK((route[k] - centre).norm() == Approx(radius).margin(1e-9));
+        // The last piece is tangent to the circle: it is at a right angle to the radius.
+        const Eigen::Vector2d last = route[route.size() - 2];
+        CHECK(std::abs((goal - last).normalized().dot((last - centre).normalized())) < 0.02);
+        // ... and travelling toward the goal there, not away from it.
+        const Eigen::Vector2d heading = route[route.size() - 2] - route[route.size() - 3];
+        CHECK(heading.dot(goal - last) > 0);
     }
+}
+
+TEST_CASE("a goal 15 m ahead or to the side is reached within 30 cm, the same walk every time",
+          "[path][data]") {
+    // 15 clips of walks and turns: a larger graph reaches goals behind too (docs/path.md).
+    std::vector<motion::clip> clips;
+    for (const auto& entry :
+         std::filesystem::directory_iterator(test_data::file("locomotion/bandai_namco_2_normal"))) {
+        const std::string name = entry.path().stem().string();
+        const auto numbered = [&](const std::string& kind, char last) {
+            return name.rfind("dataset-2_" + kind + "_normal_00", 0) == 0 && name.back() <= last &&
+                   name.back() >= '1';
+        };
+        if ((numbered("walk", '8') && name.back() >= '4') || numbered("walk-turn-left", '5') ||
+            numbered("walk-turn-right", '6'))
+            clips.push_back(motion::load_bvh(entry.path()));
+    }
+    std::sort(clips.begin(), clips.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    REQUIRE(clips.size() == 15);
     const auto g = motion::build_motion_graph(clips, motion::default_metric(), {}).graph;
     motion::path_settings settings;
-    for (int degrees = 0; degrees < 360; degrees += 45) {
+    for (const int degrees : {-90, -45, 0, 45, 90}) {
         INFO(degrees << " degrees");
         const double a = degrees * std::numbers::pi / 180;
         const Eigen::Vector2d goal = 1500 * Eigen::Vector2d(std::sin(a), std::cos(a));

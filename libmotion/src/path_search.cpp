@@ -238,7 +238,7 @@ class path_searcher {
     }
 
     /// Plays one edge from `state`: the state after it, adding each frame's squared distance to
-    /// `error`, stopping at `horizon` frames or at the path's end (then `complete`). With
+    /// `error`, stopping at `horizon` frames or where the walk halts (then `complete`). With
     /// `distances`, each frame's distance is appended.
     walk_state advance(const walk_state& state, int e, double& error, bool& complete, int horizon,
                        std::vector<double>* distances = nullptr) const {
@@ -359,17 +359,19 @@ class path_searcher {
     std::uint64_t expansions_ = 0;
 };
 
-/// The placement that puts `node`'s pelvis on the path's first point, travelling along its first
-/// segment (the way the pelvis goes over its first half second).
+/// The placement that puts `node`'s pelvis on the path's first point, travelling (the way the
+/// pelvis goes over its first half second) along `facing`, or else along the path's first segment.
 floor_alignment start_placement(const motion_graph& g, const std::vector<clip>& clips, int node,
-                                const arc_path& path, const floor_path& points) {
+                                const arc_path& path, const floor_path& points,
+                                std::optional<double> facing) {
     const graph_node& n = g.nodes[node];
     const clip& c = clips[n.clip];
     const int pelvis = find_pelvis(c);
     const int later = std::min(c.frames - 1, n.frame + static_cast<int>(std::lround(0.5 / c.frame_time)));
     const Eigen::Vector2d here = on_floor(point_world_transform(c, n.frame, pelvis).position);
     const Eigen::Vector2d d = on_floor(point_world_transform(c, later, pelvis).position) - here;
-    const Eigen::Vector2d u = path.start_direction();
+    const Eigen::Vector2d u =
+        facing ? Eigen::Vector2d(std::sin(*facing), std::cos(*facing)) : path.start_direction();
     // R(theta) turns a floor direction by -theta (alignment.hpp): theta = angle(d) - angle(u).
     floor_alignment where{d.norm() > 1e-9 ? std::atan2(d.y(), d.x()) - std::atan2(u.y(), u.x()) : 0.0, 0, 0};
     where.theta = std::remainder(where.theta, 2 * std::numbers::pi);
@@ -410,7 +412,10 @@ void path_settings::validate() const {
     require(max_expansions >= 1, "max_expansions", "at least 1");
     require(!start_node || *start_node >= 0, "start_node", "a node's index");
     require(!final_facing || std::isfinite(*final_facing), "final_facing", "a finite angle");
+    require(!start_facing || std::isfinite(*start_facing), "start_facing", "a finite angle");
     require(std::isfinite(facing_weight) && facing_weight >= 0, "facing_weight", "a number >= 0");
+    require(std::isfinite(goal_turn_radius) && goal_turn_radius > 0 && goal_turn_radius <= 100,
+            "goal_turn_radius", "in (0, 100]");
     playing.validate();
 }
 
@@ -423,6 +428,7 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
     const arc_path path(points);
     const std::vector<edge_motion> motions = edge_motions(g, clips, settings.only);
     const double frame_time = clips.front().frame_time;
+    const double unit = auto_length_unit(clips.front().skeleton, find_pelvis(clips.front()));
     path_searcher searcher(g, motions, path, settings);
     const int horizon = std::max(1, static_cast<int>(std::lround(settings.horizon_seconds / frame_time)));
     const int commit = std::max(1, static_cast<int>(std::lround(settings.commit_seconds / frame_time)));
@@ -437,7 +443,8 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
     std::vector<walk_state> starts;
     for (int node = 0; node < static_cast<int>(g.nodes.size()); ++node) {
         if (settings.start_node ? node != *settings.start_node : !can_start(node)) continue;
-        const floor_alignment placement = start_placement(g, clips, node, path, points);
+        const floor_alignment placement =
+            start_placement(g, clips, node, path, points, settings.start_facing);
         starts.push_back({node, placement, floor_placement(placement)});
     }
     if (settings.start_node && (starts.empty() || !can_start(*settings.start_node)))
@@ -452,7 +459,6 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
     bool complete = false;
     // A walk that has not reached the path's end after a minute plus the time to go its length at
     // 10 % of a length unit per second (10 cm/s on a 1 m leg) never will.
-    const double unit = auto_length_unit(clips.front().skeleton, find_pelvis(clips.front()));
     const int most_frames = static_cast<int>(std::min<double>(
         process_input_limits().max_frames, (60 + path.length() / (0.1 * unit)) / frame_time));
     // The first search deepens a second at a time, each seeded by the one before, so that even
@@ -517,15 +523,16 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
 struct path_scorer::state {
     const motion_graph& graph;
     const std::vector<clip>& clips;
+    path_settings settings;
     floor_path points;
     arc_path path;
     std::vector<edge_motion> motions;
     path_searcher searcher;
 
-    state(const motion_graph& g, const std::vector<clip>& c, const floor_path& p,
-          const path_settings& settings)
+    state(const motion_graph& g, const std::vector<clip>& c, const floor_path& p, const path_settings& asked)
         : graph(g),
           clips(c),
+          settings(asked),
           points(p),
           path(p),
           motions(edge_motions(g, c, settings.only)),
@@ -547,8 +554,8 @@ path_scorer::score path_scorer::operator()(int start_node, const std::vector<int
     const motion_graph& g = state_->graph;
     if (start_node < 0 || static_cast<std::size_t>(start_node) >= g.nodes.size())
         throw std::invalid_argument("path_scorer: no node " + std::to_string(start_node));
-    const floor_alignment placement =
-        start_placement(g, state_->clips, start_node, state_->path, state_->points);
+    const floor_alignment placement = start_placement(g, state_->clips, start_node, state_->path,
+                                                      state_->points, state_->settings.start_facing);
     walk_state at{start_node, placement, floor_placement(placement)};
     score result;
     for (const int e : edges) {
@@ -563,11 +570,39 @@ path_scorer::score path_scorer::operator()(int start_node, const std::vector<int
     return result;
 }
 
+floor_path route_to_goal(const Eigen::Vector2d& goal, double facing, double radius) {
+    // Turn toward the goal's side on a circle of `radius`, a degree at a time, until the goal is
+    // straight ahead; then straight to it. A goal inside the circle is reached by the turn alone
+    // coming closest to it.
+    const Eigen::Vector2d ahead(std::sin(facing), std::cos(facing));
+    const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return a.x() * b.y() - a.y() * b.x();
+    };
+    const double side = cross(ahead, goal) > 0 ? 1 : -1;  // turning toward +cross
+    floor_path route{Eigen::Vector2d::Zero()};
+    const Eigen::Vector2d centre = side * radius * Eigen::Vector2d(-ahead.y(), ahead.x());
+    const double step = std::numbers::pi / 180;
+    for (int k = 1; k < 360; ++k) {
+        const Eigen::Vector2d heading = Eigen::Rotation2Dd(side * step * (k - 1)) * ahead;
+        const Eigen::Vector2d to_goal = goal - route.back();
+        if (heading.dot(to_goal) > 0 && side * cross(heading, to_goal) <= 0) break;
+        route.push_back(centre + Eigen::Rotation2Dd(side * step * k) * (-centre));
+    }
+    route.push_back(goal);
+    return route;
+}
+
 path_result reach_goal(const motion_graph& g, const std::vector<clip>& clips, const Eigen::Vector2d& goal,
                        const path_settings& settings) {
+    settings.validate();
     if (!goal.allFinite() || goal.norm() == 0)
         throw settings_error("goal", "must be a finite point other than the origin");
-    return follow_path(g, clips, {Eigen::Vector2d::Zero(), goal}, settings);
+    if (clips.empty()) throw input_error("graph", "the graph has nothing to walk");
+    path_settings from_origin = settings;
+    const double facing = settings.start_facing.value_or(0);
+    from_origin.start_facing = facing;
+    const double unit = auto_length_unit(clips.front().skeleton, find_pelvis(clips.front()));
+    return follow_path(g, clips, route_to_goal(goal, facing, settings.goal_turn_radius * unit), from_origin);
 }
 
 }  // namespace motion

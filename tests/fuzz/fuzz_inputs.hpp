@@ -7,6 +7,7 @@
 #include <motion/graph_summary.hpp>
 #include <motion/input_error.hpp>
 #include <motion/metric.hpp>
+#include <motion/path_search.hpp>
 #include <motion/perceptual.hpp>
 #include <motion/synthesis.hpp>
 #include <string_view>
@@ -30,6 +31,29 @@ inline void votes(std::string_view text) {
             if (!plan) motion::make_distance_table(e);
         } catch (const motion::input_error&) {
         }
+    }
+}
+
+/// Reads a PATH.json; a short path that reads is followed by a walk along a straight clip, which
+/// must end or be refused (the clip's end has no way out).
+inline void path(std::string_view text) {
+    motion::floor_path points;
+    try {
+        points = motion::parse_floor_path(text, "fuzz.json");
+    } catch (const motion::input_error&) {
+        return;
+    }
+    double length = 0;
+    for (std::size_t k = 1; k < points.size(); ++k) length += (points[k] - points[k - 1]).norm();
+    if (points.size() > 1000 || length > 2000) return;
+    static const motion::clip walk = walkgen::make_walk({.seconds = 3}, "walk");
+    static const motion::motion_graph graph = motion::assemble_graph(
+        motion::default_metric(), {{walk.name, "", walk.frames, walk.frame_time}}, {});
+    motion::path_settings settings;
+    settings.playing.foot_lock = false;
+    try {
+        motion::follow_path(graph, {walk}, points, settings);
+    } catch (const motion::input_error&) {
     }
 }
 

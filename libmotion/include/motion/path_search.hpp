@@ -34,6 +34,9 @@ struct path_settings {
     std::uint64_t max_expansions = 300'000;
     /// Start at this node; none: the node whose best walk over the first horizon fits the path best.
     std::optional<int> start_node;
+    /// Start travelling this way, radians about the vertical from +Z toward +X; none: along the
+    /// path's first segment (reach_goal: +Z, as synth starts).
+    std::optional<double> start_facing;
     /// Only clips whose names match this glob (`*` and `?`) are played; empty: all.
     std::string only;
     /// Face this way at the end, radians about the vertical from +Z toward +X; none: any way.
@@ -41,6 +44,9 @@ struct path_settings {
     /// How facing off weighs against the path's squared distances (file units²
     /// per radian², added once at the end).
     double facing_weight = 1e4;
+    /// reach_goal's route turns toward the goal on a circle of this radius, in length units (the
+    /// skeleton's leg length, docs/metric.md), then goes straight to it. In (0, 100].
+    double goal_turn_radius = 1;
     /// How the chosen walk is played (feet locked, output rate).
     synthesis_settings playing;
 
@@ -94,8 +100,14 @@ class path_scorer {
     std::unique_ptr<state> state_;
 };
 
-/// Reaches `goal` (x, z) from the origin: follow_path along the straight line to it, starting
-/// whichever way the best start node's walk goes, with final_facing if asked.
+/// The route reach_goal follows: from the origin travelling along `facing` (radians from +Z toward
+/// +X), a turn toward the goal's side on a circle of `radius` until the goal is straight ahead,
+/// then straight to it.
+floor_path route_to_goal(const Eigen::Vector2d& goal, double facing, double radius);
+
+/// Reaches `goal` (x, z) from the origin, starting along +Z unless start_facing says otherwise:
+/// follows route_to_goal with a turn of goal_turn_radius, so a goal to the side or behind is
+/// reached by turning first, as a person would; final_facing applies at the goal.
 path_result reach_goal(const motion_graph& graph, const std::vector<clip>& clips, const Eigen::Vector2d& goal,
                        const path_settings& settings);
 
