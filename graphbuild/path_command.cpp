@@ -1,3 +1,5 @@
+#include <array>
+#include <charconv>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -28,17 +30,21 @@ void add_path_command(CLI::App& app) {
     cmd->add_option("graph", opts->graph, "graph JSON written by build")->required();
     auto* path =
         cmd->add_option("--path", opts->path, "PATH.json: {\"points\": [[x, z], ...]} in the clips' units");
-    cmd->add_option("--goal", opts->goal, "X,Z: reach this point from the origin instead")->excludes(path);
-    cmd->add_option("--facing", opts->facing_degrees, "Face this way at the end, degrees from +Z toward +X");
+    auto* goal_option = cmd->add_option("--goal", opts->goal, "X,Z: reach this point from the origin instead")
+                            ->excludes(path);
+    auto* facing = cmd->add_option("--facing", opts->facing_degrees,
+                                   "Face this way at the end, degrees from +Z toward +X");
     cmd->add_option("--start-facing", opts->start_facing_degrees,
                     "Start travelling this way, degrees from +Z toward +X (default: along the path; "
                     "with --goal, +Z)");
     cmd->add_option("--facing-weight", s.facing_weight,
                     "With --facing: file units² of path error a radian² of facing off costs (default 1e4)")
-        ->check(CLI::Range(0.0, 1e12));
+        ->check(CLI::Range(0.0, 1e12))
+        ->needs(facing);
     cmd->add_option("--turn-radius", s.goal_turn_radius,
                     "With --goal: the radius of the first turn, in length units (default 1)")
-        ->check(CLI::Range(1e-3, 100.0));
+        ->check(CLI::Range(1e-3, 100.0))
+        ->needs(goal_option);
     cmd->add_option("--only", opts->only, "Play only clips whose names match this glob, e.g. 'walk*'");
     cmd->add_option("--horizon", s.horizon_seconds, "Seconds each search looks ahead (default 5)")
         ->check(CLI::Range(1e-3, 60.0));
@@ -46,11 +52,12 @@ void add_path_command(CLI::App& app) {
         ->check(CLI::Range(1e-3, 60.0));
     cmd->add_option("--max-expansions", s.max_expansions, "Edges one search may expand (default 300000)")
         ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
-    cmd->add_option("--start-clip", opts->start_clip,
-                    "Start in this clip (default: where the path is best begun)");
+    auto* start_clip = cmd->add_option("--start-clip", opts->start_clip,
+                                       "Start in this clip (default: where the path is best begun)");
     cmd->add_option("--start-frame", opts->start_frame,
                     "With --start-clip: its first node at or after this frame")
-        ->check(CLI::Range(0, 100'000'000));
+        ->check(CLI::Range(0, 100'000'000))
+        ->needs(start_clip);
     cmd->add_flag("--no-foot-lock", opts->no_foot_lock, "Leave planted feet as the blends put them");
     cmd->add_option("--clips-root", opts->clips_root, "Read the graph's clips from this folder");
     cmd->add_option("--log", opts->log, "Write what the walk played, segment by segment, as JSON");
@@ -87,12 +94,18 @@ void add_path_command(CLI::App& app) {
         }
         Eigen::Vector2d goal{0, 0};
         if (!opts->goal.empty()) {
+            // Decimal numbers only, within PATH.json's range (strtod would take hex and "inf").
+            const auto comma = opts->goal.find(',');
+            const auto number = [&](std::string_view text, double& value) {
+                const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+                return error == std::errc{} && end == text.data() + text.size() && std::abs(value) <= 1e9;
+            };
             double x = 0, z = 0;
-            char comma = 0, extra = 0;
-            if (std::sscanf(opts->goal.c_str(), "%lf %c %lf %c", &x, &comma, &z, &extra) != 3 ||
-                comma != ',' || !std::isfinite(x) || !std::isfinite(z))
-                throw CLI::ValidationError("--goal",
-                                           "expected X,Z (two numbers), found '" + opts->goal + "'");
+            const std::string_view text = opts->goal;
+            if (comma == std::string::npos || !number(text.substr(0, comma), x) ||
+                !number(text.substr(comma + 1), z))
+                throw CLI::ValidationError(
+                    "--goal", "expected X,Z (two numbers within ±1e9), found '" + opts->goal + "'");
             goal = {x, z};
         }
         try {
@@ -103,7 +116,7 @@ void add_path_command(CLI::App& app) {
                 {"horizon_seconds", "--horizon"},       {"commit_seconds", "--commit"},
                 {"max_expansions", "--max-expansions"}, {"final_facing", "--facing"},
                 {"start_facing", "--start-facing"},     {"facing_weight", "--facing-weight"},
-                {"goal_turn_radius", "--turn-radius"}};
+                {"goal_turn_radius", "--turn-radius"},  {"start_node", "--start-clip"}};
             const auto option = option_of.find(e.field());
             throw motion::settings_error(option == option_of.end() ? e.field() : option->second, e.message());
         }
@@ -119,26 +132,36 @@ void add_path_command(CLI::App& app) {
                         [&](std::ostream& out) { motion::write_walk_log(r.walk.log, graph, out); });
         outputs.commit();
         const double seconds_of_motion = r.walk.log.frames * r.walk.log.frame_time;
+        // The report keeps off standard output when a file goes there.
+        std::ostream& report = opts->out == "-" || opts->log == "-" ? std::cerr : std::cout;
         if (opts->json) {
             const nlohmann::ordered_json j{{"frames", r.walk.log.frames},
                                            {"seconds", seconds_of_motion},
                                            {"mean_distance", r.mean_distance},
                                            {"largest_distance", r.largest_distance},
+                                           {"end", {r.end_point.x(), r.end_point.y()}},
                                            {"end_distance", r.end_distance},
+                                           {"ended_near", r.ended_near},
                                            {"final_facing_degrees", r.final_facing * 180 / std::numbers::pi},
                                            {"searches", r.searches},
                                            {"expansions", r.expansions},
                                            {"search_seconds", r.seconds}};
-            std::cout << j.dump(2) << "\n";
+            report << j.dump(2) << "\n";
         } else {
-            std::printf(
-                "%.1f s of motion (%d frames); from the path: mean %.3g, largest %.3g, at the end %.3g file "
-                "units;"
-                " ends facing %.1f degrees; %d searches, %llu edges expanded in %.2f s\n",
+            std::array<char, 512> line{};
+            std::snprintf(
+                line.data(), line.size(),
+                "%.1f s of motion (%d frames); from the path: mean %.3g, largest %.3g, at the end %.3g "
+                "file units; ends at (%.1f, %.1f) facing %.1f degrees; %d searches, %llu edges expanded "
+                "in %.2f s\n",
                 seconds_of_motion, r.walk.log.frames, r.mean_distance, r.largest_distance, r.end_distance,
-                r.final_facing * 180 / std::numbers::pi, r.searches,
+                r.end_point.x(), r.end_point.y(), r.final_facing * 180 / std::numbers::pi, r.searches,
                 static_cast<unsigned long long>(r.expansions), r.seconds);
+            report << line.data();
         }
+        if (!r.ended_near)
+            std::cerr << "graphbuild: warning: the walk ends " << r.end_distance
+                      << " file units from the path's end: the graph could not keep up with the path\n";
     });
 }
 

@@ -17,6 +17,9 @@ build/examples/make_walks "$demo/clips" >/dev/null
 "$graphbuild" synth "$demo/graph.json" --seconds 20 --seed 1 --out "$demo/walk.bvh" --log "$demo/walk.log.json"
 "$graphbuild" evaluate "$demo/walk.bvh" --log "$demo/walk.log.json" --reference "$demo/clips"
 "$graphbuild" info "$demo/walk.bvh"
+# A walk that follows a path: 2 m ahead, a turn to the right, 2 m along +X.
+printf '{"points": [[0, 0], [0, 200], [100, 370], [300, 470], [500, 470]]}\n' > "$demo/path.json"
+"$graphbuild" path "$demo/graph.json" --path "$demo/path.json" --out "$demo/path.bvh" --log "$demo/path.log.json"
 echo
 echo "demo output in $(pwd)/$demo:"
 echo "  clips/       five generated walk clips (BVH)"
@@ -25,3 +28,5 @@ echo "  graph.dot    the same for Graphviz (dot -Tsvg graph.dot > graph.svg)"
 echo "  heatmaps/    the frame-pair scores of each clip pair, transitions in red"
 echo "  walk.bvh     20 s synthesized by walking the graph (plays in Blender or three.js)"
 echo "  walk.log.json  what the walk played, segment by segment"
+echo "  path.json    a path on the floor (docs/path.md), from (0, 0) to (500, 470) cm"
+echo "  path.bvh     a walk that follows it (the line above says where it ended); path.log.json, its log"

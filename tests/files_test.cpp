@@ -59,7 +59,11 @@ TEST_CASE("an output that is an input, or named twice, is refused before any wor
     CHECK(error_of([&] {
               motion::refuse_clobbering({in}, {out, out});
           }) == out + ": is named twice as an output of this run");
-    CHECK(error_of([&] { motion::refuse_clobbering({in, ""}, {out, "-", "", "-"}); }) == "no error");
+    CHECK(error_of([&] { motion::refuse_clobbering({in, ""}, {out, "-", ""}); }) == "no error");
+    // Two outputs on standard output would run together.
+    CHECK(error_of([&] {
+              motion::refuse_clobbering({in}, {"-", out, "-"});
+          }) == "-: standard output is named twice as an output of this run");
 }
 
 TEST_CASE("several outputs are written all or none", "[files]") {

@@ -195,6 +195,8 @@ void refuse_clobbering(const std::vector<std::filesystem::path>& inputs,
     for (const auto& input : inputs)
         if (!input.empty() && input != "-") seen.push_back(canonical(input));
     const std::size_t input_count = seen.size();
+    if (std::count(outputs.begin(), outputs.end(), std::filesystem::path("-")) > 1)
+        throw input_error("-", "standard output is named twice as an output of this run");
     for (const auto& output : outputs) {
         if (output.empty() || output == "-") continue;
         const auto c = canonical(output);
@@ -210,6 +212,7 @@ void refuse_clobbering(const std::vector<std::filesystem::path>& inputs,
 void remove_temporaries_on_signals() {
     std::signal(SIGINT, remove_temporaries_and_reraise);
     std::signal(SIGTERM, remove_temporaries_and_reraise);
+    std::signal(SIGHUP, remove_temporaries_and_reraise);
 }
 
 }  // namespace motion

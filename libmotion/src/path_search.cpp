@@ -459,6 +459,17 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
     bool complete = false;
     // A walk that has not reached the path's end after a minute plus the time to go its length at
     // 10 % of a length unit per second (10 cm/s on a 1 m leg) never will.
+    // A path longer than the fastest clip can walk within the frame limit is refused before any search.
+    double fastest = 0;
+    for (const auto& m : motions)
+        for (std::size_t k = 1; k < m.travel.size(); ++k)
+            fastest = std::max(fastest, (m.travel[k] - m.travel[k - 1]).norm());
+    const double limit = static_cast<double>(process_input_limits().max_frames);
+    if (path.length() > fastest * limit)
+        throw input_error("path", "is " + std::to_string(std::llround(path.length())) +
+                                      " file units long: the graph's fastest clip would need more than " +
+                                      std::to_string(process_input_limits().max_frames) +
+                                      " frames (the input limit)");
     const int most_frames = static_cast<int>(std::min<double>(
         process_input_limits().max_frames, (60 + path.length() / (0.1 * unit)) / frame_time));
     // The first search deepens a second at a time, each seeded by the one before, so that even
@@ -515,7 +526,9 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
         result.largest_distance = std::max(result.largest_distance, d);
     }
     result.mean_distance = distances.empty() ? 0 : sum / static_cast<double>(distances.size());
+    result.end_point = state.last_pelvis;
     result.end_distance = (state.last_pelvis - points.back()).norm();
+    result.ended_near = result.end_distance <= 0.5 * unit;
     result.final_facing = state.heading();
     return result;
 }

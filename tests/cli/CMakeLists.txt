@@ -243,7 +243,7 @@ cli_test(path_demo EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --path $
          --log ${work}/path_log.json STDOUT "^[0-9.]+ s of motion \\([0-9]+ frames\\)\\; from the path: mean [0-9.e+-]+, largest"
          FILE ${work}/path_log.json "\"format\": \"motiongraph-walk/1\",.*\"segments\": \\[")
 cli_test(path_goal_json EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --goal=-200,300 --facing 90 --out ${work}/goal.bvh --json
-         STDOUT "\"end_distance\": [0-9.e+-]+,\n  \"final_facing_degrees\": [0-9.e+-]+,\n  \"searches\": [0-9]+,\n  \"expansions\": [0-9]+")
+         STDOUT "\"end_distance\": [0-9.e+-]+,\n  \"ended_near\": (true|false),\n  \"final_facing_degrees\": [0-9.e+-]+,\n  \"searches\": [0-9]+,\n  \"expansions\": [0-9]+")
 cli_test(path_one_point EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/one_point.json --out ${work}/never.bvh
          NO_FILE ${work}/never.bvh
          STDERR "graphbuild: error: ${work}/one_point.json:1:12: points: expected 2 to 1000000 items, found 1")
@@ -254,10 +254,16 @@ cli_test(path_nan EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${
 cli_test(path_empty EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/empty_path.json --out ${work}/never.bvh
          STDERR_MATCHES "^graphbuild: error: ${work}/empty_path.json:1:1: ")
 cli_test(path_bad_goal EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --goal 3 --out ${work}/never.bvh
-         STDERR "graphbuild: error: --goal: expected X,Z (two numbers), found '3'\n(graphbuild --help, or graphbuild COMMAND --help)")
+         STDERR "graphbuild: error: --goal: expected X,Z (two numbers within ±1e9), found '3'\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(path_needs_a_path EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --out ${work}/never.bvh
          STDERR "graphbuild: error: --path or --goal is required\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(path_out_is_the_path EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out ${work}/line.json
          STDERR "graphbuild: error: ${work}/line.json: is also an input of this run; it would be overwritten")
 cli_test(path_commit_past_horizon EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --horizon 1 --commit 2 --out ${work}/never.bvh
          STDERR "graphbuild: error: --commit: must be in (0, horizon_seconds]")
+cli_test(path_to_stdout EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out -
+         STDOUT "^HIERARCHY\n.*[0-9]\n$" STDERR_MATCHES "^[0-9.]+ s of motion")
+cli_test(path_out_and_log_on_stdout EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out - --log -
+         STDERR "graphbuild: error: -: standard output is named twice as an output of this run")
+cli_test(path_goal_hex EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --goal 0x10,0 --out ${work}/never.bvh
+         STDERR_MATCHES "^graphbuild: error: --goal: expected X,Z")

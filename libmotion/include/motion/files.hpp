@@ -34,12 +34,12 @@ class output_files {
     std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>> outputs_;
 };
 
-/// Throws input_error, before any work is done, when an output is one of the inputs or two
-/// outputs are one file (by their canonical paths; "-" and empty paths are left alone).
+/// Throws input_error, before any work is done, when an output is one of the inputs, two outputs
+/// are one file (by their canonical paths) or two are standard output ("-"); empty paths are left alone.
 void refuse_clobbering(const std::vector<std::filesystem::path>& inputs,
                        const std::vector<std::filesystem::path>& outputs);
 
-/// Makes SIGINT and SIGTERM remove the temporary files being written before the process ends,
+/// Makes SIGINT, SIGTERM and SIGHUP remove the temporary files being written before the process ends,
 /// as the signal's default action would end it. For programs; call once, early.
 void remove_temporaries_on_signals();
 

@@ -57,8 +57,10 @@ struct path_settings {
 struct path_result {
     synthesis_result walk;     ///< the motion and its log
     double mean_distance = 0;  ///< over the walk's frames, from the path at the same arc length, file units
-    double largest_distance = 0;  ///< the same, the largest
-    double end_distance = 0;      ///< from the walk's last pelvis position to the path's end
+    double largest_distance = 0;      ///< the same, the largest
+    Eigen::Vector2d end_point{0, 0};  ///< the walk's last pelvis position on the floor (x, z)
+    double end_distance = 0;          ///< from the walk's last pelvis position to the path's end
+    bool ended_near = true;  ///< the end is within half a length unit (the leg length) of the path's end
     double final_facing =
         0;  ///< the way the walk travels at its end, radians like path_settings::final_facing
     std::uint64_t expansions = 0;  ///< edges expanded by all the searches
