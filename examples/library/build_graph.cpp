@@ -10,6 +10,7 @@
 #include <motion/graph_builder.hpp>
 #include <motion/graph_io.hpp>
 #include <motion/input_error.hpp>
+#include <motion/path_search.hpp>
 #include <motion/resample.hpp>
 #include <motion/settings_error.hpp>
 #include <motion/synthesis.hpp>
@@ -57,8 +58,15 @@ int main(int argc, char** argv) {
         walk.seconds = 10;
         walk.seed = 7;
         motion::save_bvh(motion::synthesize(built.graph, at_rate, walk).motion, out / "walk.bvh");
-        std::cout << "wrote " << (out / "graph.json").string() << " and " << (out / "walk.bvh").string()
-                  << "\n";
+
+        // A walk that follows a path on the floor, in the clips' units: 3 m ahead, then a turn.
+        const motion::floor_path path{{0, 0}, {0, 300}, {150, 450}};
+        const motion::path_result followed = motion::follow_path(built.graph, at_rate, path, {});
+        motion::save_bvh(followed.walk.motion, out / "path.bvh");
+        std::cout << "followed the path for " << followed.walk.log.frames * followed.walk.log.frame_time
+                  << " s, " << followed.mean_distance << " from it on average\n";
+        std::cout << "wrote " << (out / "graph.json").string() << ", " << (out / "walk.bvh").string()
+                  << " and " << (out / "path.bvh").string() << "\n";
     } catch (const motion::input_error& e) {  // a bad file: names it
         std::cerr << "build_graph: " << e.what() << "\n";
         return 1;

@@ -63,6 +63,15 @@ for name, points in paths.items():
           f"{r['search_seconds']:.2f} s | {1000 * r['search_seconds'] / r['seconds']:.0f} ms |")
 
 print()
+print("| path | frames that are blends | toe drift per footstep, median | p90 | largest acceleration | hitches per minute |")
+print("|---|---:|---:|---:|---:|---:|")
+for name in paths:
+    m = json.loads(subprocess.check_output([graphbuild, "evaluate", walks[name], "--log",
+                                            os.path.join(out_dir, name + ".log.json"), "--json"]))["measures"]
+    print(f"| {name} | {100 * m['blended_share']:.0f} % | {m['drift_median']:.2f} cm | {m['drift_p90']:.2f} cm | "
+          f"{m['largest_acceleration']:.2f} cm/frame² | {m['hitches_per_minute']:.1f} |")
+
+print()
 print("| goal 15 m away at | motion | at the end | search time |")
 print("|---|---:|---:|---:|")
 for degrees in range(0, 360, 45):

@@ -267,3 +267,11 @@ cli_test(path_out_and_log_on_stdout EXIT 1 NEEDS demo_graph ARGS path ${work}/gr
          STDERR "graphbuild: error: -: standard output is named twice as an output of this run")
 cli_test(path_goal_hex EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --goal 0x10,0 --out ${work}/never.bvh
          STDERR_MATCHES "^graphbuild: error: --goal: expected X,Z")
+# PATH.json files the tests use match the documented schema, and the schema refuses a bad one.
+add_test(NAME cli.path_json_matches_schema
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${PROJECT_SOURCE_DIR}/docs/path.schema.json
+                 ${work}/line.json)
+add_test(NAME cli.path_schema_rejects_one_point
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${PROJECT_SOURCE_DIR}/docs/path.schema.json
+                 ${work}/one_point.json)
+set_tests_properties(cli.path_schema_rejects_one_point PROPERTIES WILL_FAIL TRUE)
