@@ -106,10 +106,19 @@ void add_path_command(CLI::App& app) {
                 !number(text.substr(comma + 1), z))
                 throw CLI::ValidationError(
                     "--goal", "expected X,Z (two numbers within ±1e9), found '" + opts->goal + "'");
+            if (x == 0 && z == 0) throw CLI::ValidationError("--goal", "is where the walk starts: 0,0");
             goal = {x, z};
         }
-        try {
+        const auto walk = [&] {
             settings.validate();
+            const auto clips = motion::load_graph_clips(graph, opts->graph, opts->clips_root);
+            return opts->goal.empty()
+                       ? motion::follow_path(graph, clips, motion::load_floor_path(opts->path), settings)
+                       : motion::reach_goal(graph, clips, goal, settings);
+        };
+        motion::path_result r;
+        try {
+            r = walk();
         } catch (const motion::settings_error& e) {
             // The option that sets each field (playing's fields are not options here).
             const std::map<std::string, std::string> option_of{
@@ -120,11 +129,6 @@ void add_path_command(CLI::App& app) {
             const auto option = option_of.find(e.field());
             throw motion::settings_error(option == option_of.end() ? e.field() : option->second, e.message());
         }
-        const auto clips = motion::load_graph_clips(graph, opts->graph, opts->clips_root);
-        const motion::path_result r =
-            opts->goal.empty()
-                ? motion::follow_path(graph, clips, motion::load_floor_path(opts->path), settings)
-                : motion::reach_goal(graph, clips, goal, settings);
         motion::output_files outputs;
         outputs.add(opts->out, [&](std::ostream& out) { motion::write_bvh(r.walk.motion, out); });
         if (!opts->log.empty())

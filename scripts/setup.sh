@@ -17,7 +17,7 @@ build/examples/make_walks "$demo/clips" >/dev/null
 "$graphbuild" synth "$demo/graph.json" --seconds 20 --seed 1 --out "$demo/walk.bvh" --log "$demo/walk.log.json"
 "$graphbuild" evaluate "$demo/walk.bvh" --log "$demo/walk.log.json" --reference "$demo/clips"
 "$graphbuild" info "$demo/walk.bvh"
-# A walk that follows a path: 2 m ahead, a turn to the right, 2 m along +X.
+# A walk that follows a path: 2 m ahead, a turn to the left (toward +X), 2 m along +X.
 printf '{"points": [[0, 0], [0, 200], [100, 370], [300, 470], [500, 470]]}\n' > "$demo/path.json"
 "$graphbuild" path "$demo/graph.json" --path "$demo/path.json" --out "$demo/path.bvh" --log "$demo/path.log.json"
 echo

@@ -9,7 +9,6 @@
 #include <motion/input_error.hpp>
 #include <motion/kinematics.hpp>
 #include <motion/path_search.hpp>
-#include <motion/resample.hpp>
 #include <motion/settings_error.hpp>
 #include <numbers>
 
@@ -110,6 +109,12 @@ TEST_CASE("path settings name the field that is out of range", "[path]") {
     fails([](auto& s) { s.max_expansions = 0; }, "max_expansions");
     fails([](auto& s) { s.final_facing = INFINITY; }, "final_facing");
     fails([](auto& s) { s.facing_weight = -1; }, "facing_weight");
+    fails([](auto& s) { s.horizon_seconds = 61; }, "horizon_seconds");
+    fails([](auto& s) { s.commit_seconds = 0; }, "commit_seconds");
+    fails([](auto& s) { s.start_node = -1; }, "start_node");
+    fails([](auto& s) { s.start_facing = std::nan(""); }, "start_facing");
+    fails([](auto& s) { s.goal_turn_radius = 0; }, "goal_turn_radius");
+    fails([](auto& s) { s.goal_turn_radius = 101; }, "goal_turn_radius");
     CHECK_NOTHROW(motion::path_settings{}.validate());
 }
 
@@ -180,7 +185,7 @@ TEST_CASE("branch and bound finds the walk with the least error of every walk", 
     REQUIRE(g.transitions.size() >= 4);
     const auto out = g.out_edges();
     motion::path_settings settings;
-    settings.horizon_seconds = 10;  // one search, to the path's end
+    settings.horizon_seconds = 10;  // every walk reaches the path's end within the first search
     settings.commit_seconds = 10;
     settings.max_expansions = 100'000'000;
     settings.playing.foot_lock = false;
@@ -241,16 +246,26 @@ TEST_CASE("searches commit a part and go on: the walk joins up, halts at the end
             CHECK(log.segments[k].output_begin == log.segments[k - 1].output_end);
             CHECK(g.edges[log.segments[k].edge].from == g.edges[log.segments[k - 1].edge].to);
         }
-        // Each search keeps at least half a second, so there are at most as many as half seconds.
-        CHECK(r.searches <= static_cast<int>(std::ceil(log.frames * log.frame_time / 0.5)) + 2);
-        CHECK(r.searches >= 4);
+        // The first search deepens a second at a time to the horizon; then each round keeps at
+        // least the commit and at most the commit and one edge, the last up to the horizon.
+        const double seconds = log.frames * log.frame_time;
+        int longest_edge = 0;
+        for (const auto& s : log.segments)
+            longest_edge = std::max(longest_edge, s.output_end - s.output_begin);
+        const int deepening = static_cast<int>(std::ceil(settings.horizon_seconds));
+        CHECK(r.searches <= deepening + static_cast<int>(std::ceil(seconds / settings.commit_seconds)));
+        CHECK(r.searches >= deepening + static_cast<int>(std::floor(
+                                            (seconds - settings.horizon_seconds) /
+                                            (settings.commit_seconds + longest_edge * log.frame_time))));
         const motion::path_scorer score(g, clips, path, settings);
         const auto scored = score(log.start_node, edges_of(log), 1'000'000);
         CHECK(scored.complete);
         CHECK(scored.frames == log.frames);
         // One frame less and the walk has not reached the end.
         CHECK_FALSE(score(log.start_node, edges_of(log), log.frames - 1).complete);
+        // The scorer's error and the walk's distances come from separate plays of the same edges.
         CHECK(std::sqrt(scored.error / log.frames) >= r.mean_distance - 1e-9);
+        CHECK(std::sqrt(scored.error / log.frames) <= r.largest_distance + 1e-9);
         CHECK(r.mean_distance < 50);  // 15 transitions follow it loosely, but follow it
         expansions.push_back(r.expansions);
     }
@@ -312,6 +327,33 @@ TEST_CASE("the route to a goal turns toward it on a circle, then goes straight t
         const Eigen::Vector2d heading = route[route.size() - 2] - route[route.size() - 3];
         CHECK(heading.dot(goal - last) > 0);
     }
+}
+
+TEST_CASE("a goal inside the turning circle is reached on the circle through it, without a loop", "[path]") {
+    // 50 cm to the right and 20 cm ahead, inside a 100 cm circle: the circle tangent to +Z at the
+    // origin through the goal has radius (50^2 + 20^2) / (2 * 50) = 29 cm, centred at (29, 0).
+    const Eigen::Vector2d goal(50, 20);
+    const auto route = motion::route_to_goal(goal, 0, 100);
+    REQUIRE(route.size() >= 3);
+    CHECK(route.back() == goal);
+    CHECK((route[1] - route[0]).y() > 0);
+    const Eigen::Vector2d centre(29, 0);
+    for (const auto& p : route) CHECK((p - centre).norm() == Approx(29).margin(1e-9));
+    double length = 0;
+    for (std::size_t k = 1; k < route.size(); ++k) length += (route[k] - route[k - 1]).norm();
+    // The arc from (0, 0) clockwise to the goal: 180 - atan2(20, 21) degrees.
+    CHECK(length == Approx(29 * (std::numbers::pi - std::atan2(20.0, 21.0))).epsilon(0.01));
+}
+
+TEST_CASE("clips that are not the graph's are refused before the search", "[path]") {
+    const auto& [clips, g] = turning_walks();
+    const motion::floor_path path = arc(250, 0);
+    std::vector<motion::clip> fewer(clips.begin(), clips.end() - 1);
+    CHECK_THROWS_AS(motion::follow_path(g, fewer, path, {}), motion::input_error);
+    std::vector<motion::clip> shorter = clips;
+    shorter[1] = walkgen::make_walk({.speed = 1.2, .turn_rate = 40, .seconds = 2}, "left");
+    CHECK_THROWS_AS(motion::follow_path(g, shorter, path, {}), motion::input_error);
+    CHECK_THROWS_AS(motion::path_scorer(g, shorter, path, {}), motion::input_error);
 }
 
 TEST_CASE("a goal 15 m ahead or to the side is reached within 30 cm, the same walk every time",

@@ -1,3 +1,5 @@
+#include <fnmatch.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -19,27 +21,6 @@
 
 namespace motion {
 namespace {
-
-/// Whether `name` matches the glob `pattern` (`*` any run, `?` any one character).
-bool glob_match(std::string_view pattern, std::string_view name) {
-    std::size_t p = 0, n = 0, star = std::string_view::npos, resume = 0;
-    while (n < name.size()) {
-        if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == name[n])) {
-            ++p;
-            ++n;
-        } else if (p < pattern.size() && pattern[p] == '*') {
-            star = p++;
-            resume = n;
-        } else if (star != std::string_view::npos) {
-            p = star + 1;
-            n = ++resume;
-        } else {
-            return false;
-        }
-    }
-    while (p < pattern.size() && pattern[p] == '*') ++p;
-    return p == pattern.size();
-}
 
 /// The path with its arc length: the point at any distance along it.
 class arc_path {
@@ -116,6 +97,14 @@ std::vector<Eigen::Vector2d> travel_of(const std::vector<Eigen::Vector2d>& pelvi
 
 std::vector<edge_motion> edge_motions(const motion_graph& g, const std::vector<clip>& clips,
                                       const std::string& only) {
+    if (clips.size() != g.clips.size())
+        throw input_error("graph", "has " + std::to_string(g.clips.size()) + " clips, given " +
+                                       std::to_string(clips.size()));
+    for (std::size_t c = 0; c < clips.size(); ++c)
+        if (clips[c].frames != g.clips[c].frames || clips[c].skeleton.size() != clips.front().skeleton.size())
+            throw input_error(g.clips[c].name, "the clip given has " + std::to_string(clips[c].frames) +
+                                                   " frames or another skeleton; the graph was built on " +
+                                                   std::to_string(g.clips[c].frames) + " frames");
     const int pelvis = find_pelvis(clips.front());
     std::vector<std::vector<Eigen::Vector2d>> tracks, travels;
     for (const auto& c : clips) {
@@ -132,7 +121,8 @@ std::vector<edge_motion> edge_motions(const motion_graph& g, const std::vector<c
         return Eigen::Vector2d((1 - u) * track[before] + u * track[after]);
     };
     std::vector<bool> allowed_clip;
-    for (const auto& c : g.clips) allowed_clip.push_back(only.empty() || glob_match(only, c.name));
+    for (const auto& c : g.clips)
+        allowed_clip.push_back(only.empty() || fnmatch(only.c_str(), c.name.c_str(), 0) == 0);
     std::vector<edge_motion> motions(g.edges.size());
     for (std::size_t e = 0; e < g.edges.size(); ++e) {
         const graph_edge& edge = g.edges[e];
@@ -189,19 +179,20 @@ struct walk_state {
     Eigen::Vector2d last_pelvis{0, 0};  ///< where the pelvis is
     bool started = false;
     int frames = 0;
-    /// The travel over the last frames, oldest first once full: the way the walk goes.
-    std::array<Eigen::Vector2d, 16> recent{};
+    /// The travel every heading_stride frames over the last half second, oldest first once
+    /// full: the way the walk goes.
+    static constexpr int samples = 16;
+    std::array<Eigen::Vector2d, samples> recent{};
     int recorded = 0;
 
     void record(const Eigen::Vector2d& p) {
-        recent[recorded % recent.size()] = p;
+        recent[recorded % samples] = p;
         ++recorded;
     }
     /// The way it travels, radians about the vertical from +Z toward +X.
     double heading() const {
         if (recorded < 2) return 0;
-        const Eigen::Vector2d oldest =
-            recent[recorded < static_cast<int>(recent.size()) ? 0 : recorded % recent.size()];
+        const Eigen::Vector2d oldest = recent[recorded < samples ? 0 : recorded % samples];
         return heading_of(last - oldest);
     }
 };
@@ -217,10 +208,18 @@ struct search_outcome {
 class path_searcher {
   public:
     path_searcher(const motion_graph& g, const std::vector<edge_motion>& motions, const arc_path& path,
-                  const path_settings& settings)
-        : graph_(g), motions_(motions), path_(path), settings_(settings), out_(g.out_edges()) {}
+                  const path_settings& settings, double frame_time)
+        : graph_(g),
+          motions_(motions),
+          path_(path),
+          settings_(settings),
+          out_(g.out_edges()),
+          heading_stride_(
+              std::max(1, static_cast<int>(std::lround(0.5 / frame_time / (walk_state::samples - 1))))) {}
 
     std::uint64_t expansions() const { return expansions_; }
+    /// Whether the last search stopped at max_expansions.
+    bool ran_out() const { return budget_ == 0; }
 
     /// Branch and bound over walks from any of `starts` (all at the same frame) for `horizon`
     /// frames. A `seed` (a start and edges from it, such as the part of the last search's best walk
@@ -249,7 +248,7 @@ class path_searcher {
             if (next.started) next.arc += (way - next.last).norm();
             next.started = true;
             next.last = way;
-            next.record(way);
+            if (next.frames % heading_stride_ == 0) next.record(way);
             next.last_pelvis = next.placing(m.pelvis[k]);
             const double d = (next.last_pelvis - path_.at(next.arc, next.segment)).norm();
             error += d * d;
@@ -285,8 +284,6 @@ class path_searcher {
         walk_state state;
     };
 
-    /// Tries the ways out of `state` best first, so that the first whole walk found is a good one
-    /// and bounds the rest of the search tightly.
     /// Plays `seed` from its start, then the best next edge at each node, to the horizon or the
     /// path's end: the first best walk.
     void play(std::span<const walk_state> starts, const search_outcome& seed) {
@@ -316,7 +313,9 @@ class path_searcher {
             best_ = {seed.start, edges, error + (complete ? ending_cost(state) : 0), complete};
     }
 
-    /// `start` is the walk's starting state, or -1 at the root, where `from` holds them all.
+    /// Tries the ways out of `from` best first, so that the first whole walk found is a good one
+    /// and bounds the rest of the search tightly. `start` is the walk's starting state, or -1 at
+    /// the root, where `from` holds them all.
     void descend(std::span<const walk_state> from, int start, double error, std::vector<int>& edges) {
         std::vector<step> steps;
         for (std::size_t k = 0; k < from.size(); ++k) {
@@ -330,12 +329,16 @@ class path_searcher {
                 if (s.error < best_.error) steps.push_back(std::move(s));
             }
         }
+        // Most promising first: the least error added per frame played. The keys are computed
+        // once: a comparator that multiplies out the ratios can, with fused multiply-adds, find a
+        // step less than itself, and the sort then runs off its range.
         const int frames = from.front().frames;
-        std::stable_sort(steps.begin(), steps.end(), [&](const step& a, const step& b) {
-            return (a.error - error) * (b.state.frames - frames) <
-                   (b.error - error) * (a.state.frames - frames);
-        });
-        for (const step& s : steps) {
+        std::vector<std::pair<double, std::size_t>> order(steps.size());
+        for (std::size_t k = 0; k < steps.size(); ++k)
+            order[k] = {(steps[k].error - error) / std::max(1, steps[k].state.frames - frames), k};
+        std::sort(order.begin(), order.end());
+        for (const auto& [rate, k] : order) {
+            const step& s = steps[k];
             if (s.error >= best_.error) continue;
             edges.push_back(s.edge);
             if (s.complete || s.state.frames >= horizon_) {
@@ -357,6 +360,7 @@ class path_searcher {
     int horizon_ = 0;
     std::uint64_t budget_ = 0;
     std::uint64_t expansions_ = 0;
+    int heading_stride_ = 1;
 };
 
 /// The placement that puts `node`'s pelvis on the path's first point, travelling (the way the
@@ -408,7 +412,7 @@ void path_settings::validate() const {
     require(std::isfinite(horizon_seconds) && horizon_seconds > 0 && horizon_seconds <= 60, "horizon_seconds",
             "in (0, 60]");
     require(std::isfinite(commit_seconds) && commit_seconds > 0 && commit_seconds <= horizon_seconds,
-            "commit_seconds", "in (0, horizon_seconds]");
+            "commit_seconds", "in (0, the horizon]");
     require(max_expansions >= 1, "max_expansions", "at least 1");
     require(!start_node || *start_node >= 0, "start_node", "a node's index");
     require(!final_facing || std::isfinite(*final_facing), "final_facing", "a finite angle");
@@ -429,7 +433,7 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
     const std::vector<edge_motion> motions = edge_motions(g, clips, settings.only);
     const double frame_time = clips.front().frame_time;
     const double unit = auto_length_unit(clips.front().skeleton, find_pelvis(clips.front()));
-    path_searcher searcher(g, motions, path, settings);
+    path_searcher searcher(g, motions, path, settings, frame_time);
     const int horizon = std::max(1, static_cast<int>(std::lround(settings.horizon_seconds / frame_time)));
     const int commit = std::max(1, static_cast<int>(std::lround(settings.commit_seconds / frame_time)));
     const auto out = g.out_edges();
@@ -457,40 +461,45 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
     walk_state state;
     std::vector<double> distances;
     bool complete = false;
-    // A walk that has not reached the path's end after a minute plus the time to go its length at
-    // 10 % of a length unit per second (10 cm/s on a 1 m leg) never will.
-    // A path longer than the fastest clip can walk within the frame limit is refused before any search.
+    // A path longer than the fastest clip may walk within the frame limit is refused before any search.
     double fastest = 0;
     for (const auto& m : motions)
-        for (std::size_t k = 1; k < m.travel.size(); ++k)
-            fastest = std::max(fastest, (m.travel[k] - m.travel[k - 1]).norm());
+        if (m.allowed)
+            for (std::size_t k = 1; k < m.travel.size(); ++k)
+                fastest = std::max(fastest, (m.travel[k] - m.travel[k - 1]).norm());
     const double limit = static_cast<double>(process_input_limits().max_frames);
     if (path.length() > fastest * limit)
-        throw input_error("path", "is " + std::to_string(std::llround(path.length())) +
-                                      " file units long: the graph's fastest clip would need more than " +
-                                      std::to_string(process_input_limits().max_frames) +
-                                      " frames (the input limit)");
+        throw input_error(
+            "path", "is " + std::to_string(std::llround(path.length())) +
+                        " file units long: the fastest motion it may play would need more than " +
+                        std::to_string(process_input_limits().max_frames) + " frames (the input limit)");
+    // A walk that has not reached the path's end after a minute plus the time to go its length at
+    // 10 % of a length unit per second (10 cm/s on a 1 m leg) never will.
     const int most_frames = static_cast<int>(std::min<double>(
         process_input_limits().max_frames, (60 + path.length() / (0.1 * unit)) / frame_time));
     // The first search deepens a second at a time, each seeded by the one before, so that even
     // it starts from a good bound.
-    search_outcome o;
+    search_outcome best;
     const int second = std::max(1, static_cast<int>(std::lround(1 / frame_time)));
     for (int reach = std::min(second, horizon);; reach = std::min(reach + second, horizon)) {
-        o = searcher.search(starts, reach, o.edges.empty() ? nullptr : &o);
+        best = searcher.search(starts, reach, best.edges.empty() ? nullptr : &best);
         ++result.searches;
-        if (o.edges.empty() || reach == horizon) break;
+        if (best.edges.empty() || reach == horizon) break;
     }
-    if (o.edges.empty())
-        throw input_error("graph", "no walk from the start nodes reaches the search's horizon");
-    state = starts[o.start];
+    const auto no_walk = [&](const std::string& why) {
+        if (searcher.ran_out())
+            throw settings_error("max_expansions", "ran out before any walk reached the search's horizon");
+        throw input_error("graph", why);
+    };
+    if (best.edges.empty()) no_walk("no walk from the start nodes reaches the search's horizon");
+    state = starts[best.start];
     log.start_node = state.node;
     log.start_placement = state.placement;
     while (true) {
         const std::size_t segments_before = log.segments.size();
         // Keep the first commit frames of the best walk (all of it when it completes).
         int kept = 0;
-        for (const int e : o.edges) {
+        for (const int e : best.edges) {
             double error = 0;
             const int before = state.frames;
             state = searcher.advance(state, e, error, complete, std::numeric_limits<int>::max(), &distances);
@@ -501,20 +510,19 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
             segment.output_end = state.frames;
             log.segments.push_back(segment);
             kept += state.frames - before;
-            if (complete || (kept >= commit && !o.complete)) break;
+            if (complete || (kept >= commit && !best.complete)) break;
         }
         // What was not kept seeds the next search.
-        o.edges.erase(o.edges.begin(),
-                      o.edges.begin() + static_cast<std::ptrdiff_t>(log.segments.size() - segments_before));
-        o.start = 0;
+        best.edges.erase(best.edges.begin(), best.edges.begin() + static_cast<std::ptrdiff_t>(
+                                                                      log.segments.size() - segments_before));
+        best.start = 0;
         if (complete) break;
         if (state.frames > most_frames)
             throw input_error("path", "the walk did not reach the path's end in " +
                                           std::to_string(most_frames) + " frames");
-        o = searcher.search({&state, 1}, horizon, &o);
+        best = searcher.search({&state, 1}, horizon, &best);
         ++result.searches;
-        if (o.edges.empty())
-            throw input_error("graph", "the walk meets a node with no way out the search may take");
+        if (best.edges.empty()) no_walk("the walk meets a node with no way out the search may take");
     }
     log.frames = state.frames;
     result.expansions = searcher.expansions();
@@ -549,7 +557,7 @@ struct path_scorer::state {
           points(p),
           path(p),
           motions(edge_motions(g, c, settings.only)),
-          searcher(g, motions, path, settings) {}
+          searcher(g, motions, path, settings, c.front().frame_time) {}
 };
 
 path_scorer::path_scorer(const motion_graph& graph, const std::vector<clip>& clips, const floor_path& path,
@@ -585,20 +593,29 @@ path_scorer::score path_scorer::operator()(int start_node, const std::vector<int
 
 floor_path route_to_goal(const Eigen::Vector2d& goal, double facing, double radius) {
     // Turn toward the goal's side on a circle of `radius`, a degree at a time, until the goal is
-    // straight ahead; then straight to it. A goal inside the circle is reached by the turn alone
-    // coming closest to it.
+    // straight ahead; then straight to it. A goal inside that circle has no tangent from it: the
+    // turn is then on the smaller circle through the goal, and ends there.
     const Eigen::Vector2d ahead(std::sin(facing), std::cos(facing));
     const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
         return a.x() * b.y() - a.y() * b.x();
     };
     const double side = cross(ahead, goal) > 0 ? 1 : -1;  // turning toward +cross
-    floor_path route{Eigen::Vector2d::Zero()};
-    const Eigen::Vector2d centre = side * radius * Eigen::Vector2d(-ahead.y(), ahead.x());
+    const Eigen::Vector2d left(-ahead.y(), ahead.x());
+    Eigen::Vector2d centre = side * radius * left;
+    const bool inside = (goal - centre).norm() < radius;
+    if (inside) centre = side * goal.squaredNorm() / (2 * std::abs(cross(ahead, goal))) * left;
     const double step = std::numbers::pi / 180;
-    for (int k = 1; k < 360; ++k) {
+    double swept = 2 * std::numbers::pi;
+    if (inside) {
+        const Eigen::Vector2d from = -centre, to = goal - centre;
+        swept = std::atan2(side * cross(from, to), from.dot(to));
+        if (swept < 0) swept += 2 * std::numbers::pi;
+    }
+    floor_path route{Eigen::Vector2d::Zero()};
+    for (int k = 1; k * step < swept; ++k) {
         const Eigen::Vector2d heading = Eigen::Rotation2Dd(side * step * (k - 1)) * ahead;
         const Eigen::Vector2d to_goal = goal - route.back();
-        if (heading.dot(to_goal) > 0 && side * cross(heading, to_goal) <= 0) break;
+        if (!inside && heading.dot(to_goal) > 0 && side * cross(heading, to_goal) <= 0) break;
         route.push_back(centre + Eigen::Rotation2Dd(side * step * k) * (-centre));
     }
     route.push_back(goal);

@@ -106,7 +106,8 @@ file(WRITE ${work}/not_a_graph.json "{\"format\": \"motiongraph-graph/1\", \"nod
 add_test(NAME cli.schema_rejects_a_bad_graph
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${PROJECT_SOURCE_DIR}/docs/graph.schema.json
                  ${work}/not_a_graph.json)
-set_tests_properties(cli.schema_rejects_a_bad_graph PROPERTIES WILL_FAIL TRUE)
+# The validator's own words, so that a validator that cannot run does not pass.
+set_tests_properties(cli.schema_rejects_a_bad_graph PROPERTIES PASS_REGULAR_EXPRESSION "not_a_graph\\.json: nodes/0/id: -1 is less than the minimum of 0")
 cli_test(synth_demo EXIT 0 NEEDS demo_graph ARGS synth ${work}/graph.json --seconds 5 --seed 4 --out ${work}/walk.bvh)
 set_tests_properties(cli.synth_demo PROPERTIES FIXTURES_SETUP demo_walk)
 cli_test(synth_reads_back EXIT 0 NEEDS demo_walk ARGS info --json ${work}/walk.bvh STDOUT "\"frames\": 150,")
@@ -255,12 +256,16 @@ cli_test(path_empty EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path 
          STDERR_MATCHES "^graphbuild: error: ${work}/empty_path.json:1:1: ")
 cli_test(path_bad_goal EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --goal 3 --out ${work}/never.bvh
          STDERR "graphbuild: error: --goal: expected X,Z (two numbers within ±1e9), found '3'\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(path_goal_at_the_start EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --goal 0,0 --out ${work}/never.bvh
+         STDERR "graphbuild: error: --goal: is where the walk starts: 0,0\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(path_search_runs_out EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --max-expansions 1 --out ${work}/never.bvh
+         STDERR "graphbuild: error: --max-expansions: ran out before any walk reached the search's horizon")
 cli_test(path_needs_a_path EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --out ${work}/never.bvh
          STDERR "graphbuild: error: --path or --goal is required\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(path_out_is_the_path EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out ${work}/line.json
          STDERR "graphbuild: error: ${work}/line.json: is also an input of this run; it would be overwritten")
 cli_test(path_commit_past_horizon EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --horizon 1 --commit 2 --out ${work}/never.bvh
-         STDERR "graphbuild: error: --commit: must be in (0, horizon_seconds]")
+         STDERR "graphbuild: error: --commit: must be in (0, the horizon]")
 cli_test(path_to_stdout EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out -
          STDOUT "^HIERARCHY\n.*[0-9]\n$" STDERR_MATCHES "^[0-9.]+ s of motion")
 cli_test(path_out_and_log_on_stdout EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out - --log -
@@ -274,4 +279,4 @@ add_test(NAME cli.path_json_matches_schema
 add_test(NAME cli.path_schema_rejects_one_point
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${PROJECT_SOURCE_DIR}/docs/path.schema.json
                  ${work}/one_point.json)
-set_tests_properties(cli.path_schema_rejects_one_point PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(cli.path_schema_rejects_one_point PROPERTIES PASS_REGULAR_EXPRESSION "one_point\\.json: points: \\[\\[0, 0\\]\\] is too short")

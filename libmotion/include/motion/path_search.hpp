@@ -25,7 +25,7 @@ floor_path parse_floor_path(std::string_view text, const std::string& source);
 floor_path load_floor_path(const std::filesystem::path& path);
 
 struct path_settings {
-    /// Each search looks this far ahead, in seconds of motion, > 0.
+    /// Each search looks this far ahead, in seconds of motion, in (0, 60].
     double horizon_seconds = 5;
     /// Of the best walk found, this much is kept before searching again (at least one edge), in
     /// (0, horizon_seconds].
@@ -37,17 +37,19 @@ struct path_settings {
     /// Start travelling this way, radians about the vertical from +Z toward +X; none: along the
     /// path's first segment (reach_goal: +Z, as synth starts).
     std::optional<double> start_facing;
-    /// Only clips whose names match this glob (`*` and `?`) are played; empty: all.
+    /// Only clips whose names match this shell glob (fnmatch: `*`, `?`, `[...]`) are played; empty: all.
     std::string only;
     /// Face this way at the end, radians about the vertical from +Z toward +X; none: any way.
     std::optional<double> final_facing;
-    /// How facing off weighs against the path's squared distances (file units²
-    /// per radian², added once at the end).
+    /// How facing off weighs against the path's squared distances: file units² per radian²,
+    /// added once at the end, >= 0. The default suits centimetres; scale it by the square of
+    /// the units' size for clips in other units.
     double facing_weight = 1e4;
     /// reach_goal's route turns toward the goal on a circle of this radius, in length units (the
     /// skeleton's leg length, docs/metric.md), then goes straight to it. In (0, 100].
     double goal_turn_radius = 1;
-    /// How the chosen walk is played (feet locked, output rate).
+    /// How the chosen walk is played: only foot_lock, lock and fps apply (the search picks the
+    /// start and the length); the rest are validated but not used.
     synthesis_settings playing;
 
     /// Throws settings_error naming the first field out of range.
@@ -59,33 +61,35 @@ struct path_result {
     double mean_distance = 0;  ///< over the walk's frames, from the path at the same arc length, file units
     double largest_distance = 0;      ///< the same, the largest
     Eigen::Vector2d end_point{0, 0};  ///< the walk's last pelvis position on the floor (x, z)
-    double end_distance = 0;          ///< from the walk's last pelvis position to the path's end
+    double end_distance = 0;          ///< from the walk's last pelvis position to the path's end, file units
     bool ended_near = true;  ///< the end is within half a length unit (the leg length) of the path's end
     double final_facing =
         0;  ///< the way the walk travels at its end, radians like path_settings::final_facing
     std::uint64_t expansions = 0;  ///< edges expanded by all the searches
-    int searches = 0;
-    double seconds = 0;  ///< time the searches took (wall clock; not in any output file)
+    int searches = 0;              ///< branch and bound searches run, the first one's deepening included
+    double seconds = 0;            ///< time the searches took (wall clock; not in any output file)
 };
 
-/// Walks along `path`: the character starts at its first point travelling along its first
-/// segment; a walk's error is the sum over its frames of the squared distance between its pelvis
-/// on the floor and the path point at the same arc length, and it halts when its arc length
-/// reaches the path's. Each search optimizes a horizon by branch and bound (a walk is dropped as
-/// soon as its error passes the best whole walk's), keeps its first commit_seconds, and goes on
-/// from there, so a long path costs time in proportion to its length. The same inputs give the
-/// same walk. Throws settings_error for bad settings, input_error when no walk can follow the
-/// path (no clip matches `only`, or the walk never reaches the path's end).
+/// Walks along `path`: the character starts at its first point travelling along start_facing,
+/// or else along the path's first segment; a walk's error is the sum over its frames of the squared distance
+/// between its pelvis on the floor and the path point at the same arc length, and it halts when its arc
+/// length reaches the path's. Each search optimizes a horizon by branch and bound (a walk is dropped as soon
+/// as its error passes the best whole walk's), keeps its first commit_seconds, and goes on from there, so a
+/// long path costs time in proportion to its length. The same inputs give the same walk. Throws
+/// settings_error for bad settings, input_error when no walk can follow the path (no clip matches `only`, or
+/// the walk never reaches the path's end) or when `clips` are not the graph's (their number or frame counts
+/// differ).
 path_result follow_path(const motion_graph& graph, const std::vector<clip>& clips, const floor_path& path,
                         const path_settings& settings);
 
 /// Scores walks along a path as follow_path's searches do, for comparing walks and for checking
 /// the search against every walk: the sum over the walk's frames of the squared distance from the
-/// path, plus the facing cost when it reaches the path's end.
+/// path, plus the facing cost when it reaches the path's end. It holds references to `graph` and
+/// `clips`, which must outlive it; `only` does not restrict the walks it is given.
 class path_scorer {
   public:
     struct score {
-        double error = 0;
+        double error = 0;       ///< file units², as follow_path's searches count it
         int frames = 0;         ///< played before it stopped
         bool complete = false;  ///< it stopped because its arc length reached the path's
     };
