@@ -1,5 +1,6 @@
 #include "inputs.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <map>
 #include <motion/bvh.hpp>
@@ -66,6 +67,14 @@ std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& f
                                           "; clips are known by their base names, so rename one");
     }
     return clips;
+}
+
+int start_clip_index(const motion::motion_graph& graph, const std::string& name) {
+    const auto found =
+        std::find_if(graph.clips.begin(), graph.clips.end(), [&](const auto& c) { return c.name == name; });
+    if (found == graph.clips.end())
+        throw CLI::ValidationError("--start-clip", "no clip of the graph is named '" + name + "'");
+    return static_cast<int>(found - graph.clips.begin());
 }
 
 }  // namespace graphbuild

@@ -1,8 +1,10 @@
 #pragma once
-// What several subcommands read: lists of clips given as files, folders or @lists.
+// What several subcommands read: lists of clips given as files, folders or @lists, and a graph's
+// clip by name.
 
 #include <filesystem>
 #include <motion/clip.hpp>
+#include <motion/motion_graph.hpp>
 #include <string>
 #include <vector>
 
@@ -17,5 +19,9 @@ std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& in
 /// Reads the clips, each with its source path. Clips are known by their base names, so two
 /// files of one base name are an error that names both.
 std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files);
+
+/// The index of the graph's clip named `name`, for --start-clip; throws CLI::ValidationError
+/// naming that option when the graph has none of that name.
+int start_clip_index(const motion::motion_graph& graph, const std::string& name);
 
 }  // namespace graphbuild

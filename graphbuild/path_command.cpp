@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "inputs.hpp"
 
 namespace graphbuild {
 
@@ -78,12 +79,7 @@ void add_path_command(CLI::App& app) {
             sources.push_back(motion::clip_path(c, opts->graph, opts->clips_root));
         motion::refuse_clobbering(sources, {opts->out, opts->log});
         if (!opts->start_clip.empty()) {
-            const auto clip = std::find_if(graph.clips.begin(), graph.clips.end(),
-                                           [&](const auto& c) { return c.name == opts->start_clip; });
-            if (clip == graph.clips.end())
-                throw CLI::ValidationError("--start-clip",
-                                           "no clip of the graph is named '" + opts->start_clip + "'");
-            const int index = static_cast<int>(clip - graph.clips.begin());
+            const int index = start_clip_index(graph, opts->start_clip);
             const auto node = std::find_if(graph.nodes.begin(), graph.nodes.end(), [&](const auto& n) {
                 return n.clip == index && n.frame >= opts->start_frame;
             });

@@ -6,6 +6,7 @@
 #include <motion/synthesis.hpp>
 
 #include "commands.hpp"
+#include "inputs.hpp"
 
 namespace graphbuild {
 
@@ -50,12 +51,7 @@ void add_synth_command(CLI::App& app) {
             sources.push_back(motion::clip_path(c, opts->graph, opts->clips_root));
         motion::refuse_clobbering(sources, {opts->out, opts->log});
         if (!opts->start_clip.empty()) {
-            const auto found = std::find_if(graph.clips.begin(), graph.clips.end(),
-                                            [&](const auto& c) { return c.name == opts->start_clip; });
-            if (found == graph.clips.end())
-                throw CLI::ValidationError("--start-clip",
-                                           "no clip of the graph is named '" + opts->start_clip + "'");
-            settings.start_clip = static_cast<int>(found - graph.clips.begin());
+            settings.start_clip = start_clip_index(graph, opts->start_clip);
         }
         if (opts->fps == "source") {
             settings.fps = 1 / motion::load_bvh(sources[1]).frame_time;

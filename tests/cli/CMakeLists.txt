@@ -260,6 +260,10 @@ cli_test(path_goal_at_the_start EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.
          STDERR "graphbuild: error: --goal: is where the walk starts: 0,0\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(path_search_runs_out EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --max-expansions 1 --out ${work}/never.bvh
          STDERR "graphbuild: error: --max-expansions: ran out before any walk reached the search's horizon")
+cli_test(path_unknown_start_clip EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --start-clip nowhere --out ${work}/never.bvh
+         STDERR "graphbuild: error: --start-clip: no clip of the graph is named 'nowhere'\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(path_start_frame_past_the_nodes EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --start-clip walk_slow --start-frame 100000 --out ${work}/never.bvh
+         STDERR "graphbuild: error: --start-frame: clip 'walk_slow' has no node at or after it\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(path_needs_a_path EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --out ${work}/never.bvh
          STDERR "graphbuild: error: --path or --goal is required\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(path_out_is_the_path EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out ${work}/line.json

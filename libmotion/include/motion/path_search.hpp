@@ -76,7 +76,8 @@ struct path_result {
 /// length reaches the path's. Each search optimizes a horizon by branch and bound (a walk is dropped as soon
 /// as its error passes the best whole walk's), keeps its first commit_seconds, and goes on from there, so a
 /// long path costs time in proportion to its length. The same inputs give the same walk. Throws
-/// settings_error for bad settings, input_error when no walk can follow the path (no clip matches `only`, or
+/// settings_error for bad settings (max_expansions too, when a search runs out before any walk
+/// reaches its horizon), input_error when no walk can follow the path (no clip matches `only`, or
 /// the walk never reaches the path's end) or when `clips` are not the graph's (their number or frame counts
 /// differ).
 path_result follow_path(const motion_graph& graph, const std::vector<clip>& clips, const floor_path& path,
