@@ -14,16 +14,24 @@ int thread_count(int threads) {
     return threads > 0 ? std::min(threads, 4 * cores) : cores;
 }
 
+int worker_count(std::size_t count, int threads) {
+    return static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(thread_count(threads)),
+                                                  std::max<std::size_t>(count, 1)));
+}
+
 void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
-    const auto pool_size = static_cast<int>(std::min<std::size_t>(
-        static_cast<std::size_t>(thread_count(threads)), std::max<std::size_t>(count, 1)));
+    parallel_for_workers(count, threads, [&](int, std::size_t n) { work(n); });
+}
+
+void parallel_for_workers(std::size_t count, int threads, const std::function<void(int, std::size_t)>& work) {
+    const int pool_size = worker_count(count, threads);
     std::atomic<std::size_t> next{0};
     std::exception_ptr failure;
     std::mutex failing;
-    const auto run = [&] {
+    const auto run = [&](int worker) {
         for (std::size_t n = next++; n < count; n = next++) {
             try {
-                work(n);
+                work(worker, n);
             } catch (...) {
                 const std::lock_guard lock(failing);
                 if (!failure) failure = std::current_exception();
@@ -33,8 +41,8 @@ void parallel_for(std::size_t count, int threads, const std::function<void(std::
     };
     {
         std::vector<std::jthread> pool;
-        for (int t = 1; t < pool_size; ++t) pool.emplace_back(run);
-        run();
+        for (int worker = 1; worker < pool_size; ++worker) pool.emplace_back(run, worker);
+        run(0);
     }
     if (failure) std::rethrow_exception(failure);
 }

@@ -20,6 +20,14 @@ static_assert(wide_block <= track_padding && narrow_block <= track_padding);
 template <int width>
 using block = Eigen::Array<float, width, 1>;
 
+/// A tile core whose scored width, halo included, is a whole number of wide blocks: a halo of 1
+/// on a 64-frame core made every row a wide block and a narrow one for 2 columns.
+int fitting_tile_size(int halo) {
+    int width = wide_block;
+    while (width - 2 * halo < 2 * narrow_block) width += wide_block;
+    return width - 2 * halo;
+}
+
 /// Frames [begin, begin + width) of row `row` of a track matrix.
 template <int width>
 Eigen::Map<const block<width>> segment(const track_matrix& m, int row, int begin) {
@@ -57,7 +65,10 @@ void add_measured(Eigen::Array<float, width, 1>& acc, float weight, const Eigen:
             acc += weight * x;
             break;
         case measure_kind::sigmoid:
-            acc += weight / (1.0f + (static_cast<float>(-f.s) * (x - static_cast<float>(f.c))).exp());
+            // 1 / y as rsqrt(y^2): a reciprocal square root estimate and one Newton step, where a
+            // divide was the kernel's slowest instruction. y^2 = inf gives 0, the limit.
+            acc += weight *
+                   (1.0f + (static_cast<float>(-f.s) * (x - static_cast<float>(f.c))).exp()).square().rsqrt();
             break;
         case measure_kind::power:
             acc += weight * (static_cast<float>(f.n) * x.log()).exp();
@@ -107,6 +118,7 @@ struct row_alignment {
 
 using prefix_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+/// Scores tiles of one clip pair. It keeps its buffers from tile to tile: one per worker.
 class tile_kernel {
   public:
     tile_kernel(const frame_features& a, const frame_features& b) : a_(a), b_(b), h_(a.window_half) {}
@@ -153,18 +165,18 @@ class tile_kernel {
         const int rows = std::min(a_.frames, i1 + h_) - row0_;
         const int cols = std::min(b_.frames, j1 + h_) - col0_;
         const auto& w = a_.cloud_weights;
-        const Eigen::MatrixXd ax = a_.cloud_x.middleRows(row0_, rows) * w.asDiagonal();
-        const Eigen::MatrixXd az = a_.cloud_z.middleRows(row0_, rows) * w.asDiagonal();
+        ax_.noalias() = a_.cloud_x.middleRows(row0_, rows) * w.asDiagonal();
+        az_.noalias() = a_.cloud_z.middleRows(row0_, rows) * w.asDiagonal();
         const auto bx = b_.cloud_x.middleRows(col0_, cols);
         const auto bz = b_.cloud_z.middleRows(col0_, cols);
         dot_.setZero(rows + 1, cols + 1);
         cross_.setZero(rows + 1, cols + 1);
         auto dot = dot_.bottomRightCorner(rows, cols);
         auto cross = cross_.bottomRightCorner(rows, cols);
-        dot.noalias() = ax * bx.transpose();
-        dot.noalias() += az * bz.transpose();
-        cross.noalias() = ax * bz.transpose();
-        cross.noalias() -= az * bx.transpose();
+        dot.noalias() = ax_ * bx.transpose();
+        dot.noalias() += az_ * bz.transpose();
+        cross.noalias() = ax_ * bz.transpose();
+        cross.noalias() -= az_ * bx.transpose();
         for (int r = 1; r <= rows; ++r)
             for (int c = 1; c <= cols; ++c) {
                 dot_(r, c) += dot_(r - 1, c - 1);
@@ -304,6 +316,7 @@ class tile_kernel {
     const frame_features& b_;
     const int h_;
     int row0_ = 0, col0_ = 0;
+    Eigen::MatrixXd ax_, az_;  // A's weighted cloud over the tile's rows
     prefix_matrix dot_, cross_;
 };
 
@@ -327,15 +340,16 @@ void check_comparable(const frame_features& a, const frame_features& b) {
 void score_tiles(const frame_features& a, const frame_features& b, const scoring_options& options,
                  const tile_visitor& visit) {
     check_comparable(a, b);
-    const int size = std::max(1, options.tile_size);
     const int halo = std::max(0, options.halo);
+    const int size = options.tile_size > 0 ? options.tile_size : fitting_tile_size(halo);
     const int tile_rows = (a.frames + size - 1) / size;
     const int tile_cols = (b.frames + size - 1) / size;
     const int tiles = tile_rows * tile_cols;
     std::mutex visiting;
-    parallel_for(static_cast<std::size_t>(tiles), options.threads, [&](std::size_t t) {
-        thread_local std::vector<float> scores;  // kept across the tiles a thread takes
-        tile_kernel kernel(a, b);
+    const int workers = worker_count(static_cast<std::size_t>(tiles), options.threads);
+    std::vector<tile_kernel> kernels(static_cast<std::size_t>(workers), tile_kernel(a, b));
+    std::vector<std::vector<float>> scores(static_cast<std::size_t>(workers));
+    parallel_for_workers(static_cast<std::size_t>(tiles), options.threads, [&](int worker, std::size_t t) {
         score_tile tile;
         tile.core_row_begin = static_cast<int>(t / tile_cols) * size;
         tile.core_row_end = std::min(a.frames, tile.core_row_begin + size);
@@ -345,8 +359,10 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
         tile.row_end = std::min(a.frames, tile.core_row_end + halo);
         tile.col_begin = std::max(0, tile.core_col_begin - halo);
         tile.col_end = std::min(b.frames, tile.core_col_end + halo);
-        kernel.run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, scores);
-        tile.scores = scores;
+        auto& own = scores[static_cast<std::size_t>(worker)];
+        kernels[static_cast<std::size_t>(worker)].run(tile.row_begin, tile.row_end, tile.col_begin,
+                                                      tile.col_end, own);
+        tile.scores = own;
         if (options.concurrent_visits) {
             visit(tile);
         } else {

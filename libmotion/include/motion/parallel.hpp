@@ -14,4 +14,11 @@ int thread_count(int threads);
 /// among them), in no fixed order. The first exception thrown stops the rest and is rethrown here.
 void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work);
 
+/// How many workers parallel_for_workers runs for `count` pieces: at most thread_count(threads).
+int worker_count(std::size_t count, int threads);
+
+/// parallel_for that also tells each call which worker runs it, in [0, worker_count(count,
+/// threads)): one worker's calls come one at a time, so each may keep a workspace of its own.
+void parallel_for_workers(std::size_t count, int threads, const std::function<void(int, std::size_t)>& work);
+
 }  // namespace motion

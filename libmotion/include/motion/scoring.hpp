@@ -27,7 +27,9 @@ struct score_tile {
 };
 
 struct scoring_options {
-    int tile_size = 64;  ///< frames per side of a tile's core
+    /// Frames per side of a tile's core; 0: the kernel's choice, a core that with its halo on
+    /// both sides fills whole column blocks (64 frames without a halo, 62 with a halo of 1).
+    int tile_size = 0;
     int threads = 0;     ///< 0: all cores
     int halo = 0;        ///< frames of overlap scored around each core
     /// Call the visitor from the worker threads at once: for visitors that do real work per tile
