@@ -1,24 +1,48 @@
+#include <algorithm>
 #include <motion/minima.hpp>
 
 namespace motion {
 
 std::vector<grid_minimum> local_minima(const score_tile& tile, int radius) {
-    std::vector<grid_minimum> minima;
-    for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
-        for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) {
-            const float value = tile.at(i, j);
-            bool minimum = true;
-            for (int r = std::max(tile.row_begin, i - radius);
-                 minimum && r <= std::min(tile.row_end - 1, i + radius); ++r)
-                for (int c = std::max(tile.col_begin, j - radius);
-                     c <= std::min(tile.col_end - 1, j + radius); ++c) {
-                    if (tile.at(r, c) < value) {
-                        minimum = false;
-                        break;
-                    }
-                }
-            if (minimum) minima.push_back({i, j, value});
+    // A pair is a minimum when it equals the least score of its neighbourhood (itself included),
+    // found as the least along each row's window, then along the columns of those: two passes of
+    // contiguous minimums that vectorize, where testing each pair's neighbours one by one did not.
+    const int cols = tile.core_col_end - tile.core_col_begin;
+    if (cols <= 0 || tile.core_row_end <= tile.core_row_begin) return {};
+    const int first_row = std::max(tile.row_begin, tile.core_row_begin - radius);
+    const int last_row = std::min(tile.row_end - 1, tile.core_row_end - 1 + radius);
+    std::vector<float> across;  // row r's window minimum at core column c
+    across.resize(static_cast<std::size_t>(last_row - first_row + 1) * cols);
+    for (int r = first_row; r <= last_row; ++r) {
+        float* out = across.data() + static_cast<std::ptrdiff_t>(r - first_row) * cols;
+        const float* row = &tile.scores[static_cast<std::size_t>(r - tile.row_begin) * tile.cols()];
+        for (int c = 0; c < cols; ++c) out[c] = row[tile.core_col_begin + c - tile.col_begin];
+        for (int shift = 1; shift <= radius; ++shift) {
+            const int left = tile.core_col_begin - shift, right = tile.core_col_end - 1 + shift;
+            // Columns whose window reaches `shift` to the left (right) inside the tile.
+            const int from = std::max(0, tile.col_begin - left);
+            const int to = cols - std::max(0, right - (tile.col_end - 1));
+            for (int c = from; c < cols; ++c) out[c] = std::min(out[c], row[left + c - tile.col_begin]);
+            for (int c = 0; c < to; ++c)
+                out[c] = std::min(out[c], row[tile.core_col_begin + shift + c - tile.col_begin]);
         }
+    }
+    std::vector<grid_minimum> minima;
+    std::vector<float> least(static_cast<std::size_t>(cols));
+    for (int i = tile.core_row_begin; i < tile.core_row_end; ++i) {
+        const int r0 = std::max(first_row, i - radius), r1 = std::min(last_row, i + radius);
+        const float* own = across.data() + static_cast<std::ptrdiff_t>(r0 - first_row) * cols;
+        std::copy(own, own + cols, least.begin());
+        for (int r = r0 + 1; r <= r1; ++r) {
+            const float* other = across.data() + static_cast<std::ptrdiff_t>(r - first_row) * cols;
+            for (int c = 0; c < cols; ++c) least[c] = std::min(least[c], other[c]);
+        }
+        for (int c = 0; c < cols; ++c) {
+            const int j = tile.core_col_begin + c;
+            const float value = tile.at(i, j);
+            if (value <= least[c]) minima.push_back({i, j, value});
+        }
+    }
     return minima;
 }
 

@@ -30,12 +30,13 @@ double peak_rss_mib() {
 
 /// Pairs per second of the tiled path, streaming tiles to a visitor that keeps only a checksum.
 double fast_rate(const motion::frame_features& a, const motion::frame_features& b, int threads,
-                 double& checksum) {
+                 double& checksum, motion::scoring_options options = {}) {
+    options.threads = threads;
     double best = 0;
     for (int repeat = 0; repeat < 5; ++repeat) {
         checksum = 0;
         const auto start = std::chrono::steady_clock::now();
-        motion::score_tiles(a, b, {.threads = threads}, [&](const motion::score_tile& tile) {
+        motion::score_tiles(a, b, options, [&](const motion::score_tile& tile) {
             for (const float s : tile.scores) checksum += s;
         });
         best = std::max(best, static_cast<double>(a.frames) * b.frames / seconds_since(start));
@@ -104,6 +105,22 @@ int main(int argc, char** argv) {
             std::printf("%-8s %-7s %3dx%-3d %9lld %12.3g %12.3g %12.3g %8.1f %8.1f\n", name, which, fa.frames,
                         fb.frames, static_cast<long long>(fa.frames) * fb.frames, one, all, ref, one / ref,
                         all / ref);
+        }
+    }
+
+    // The builder scores tiles with a halo of one frame for its local minima: 64-frame cores made
+    // every row 66 columns wide, a wide block and a narrow one; its own choice fills whole blocks.
+    std::printf("\nthe builder's tiles (halo 1), square, A x B: pairs of the cores per second\n");
+    std::printf("%-26s %12s %12s\n", "tiles", "1 thread/s", "all cores/s");
+    {
+        const motion::metric m = motion::default_metric();
+        const auto fa = motion::make_features(a, m), fb = motion::make_features(b, m);
+        for (const auto& [name, size] :
+             {std::pair{"64-frame cores (66 wide)", 64}, std::pair{"the kernel's choice", 0}}) {
+            double checksum = 0;
+            const motion::scoring_options options{.tile_size = size, .halo = 1};
+            std::printf("%-26s %12.3g %12.3g\n", name, fast_rate(fa, fb, 1, checksum, options),
+                        fast_rate(fa, fb, cores, checksum, options));
         }
     }
 
