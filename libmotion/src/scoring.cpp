@@ -65,10 +65,7 @@ void add_measured(Eigen::Array<float, width, 1>& acc, float weight, const Eigen:
             acc += weight * x;
             break;
         case measure_kind::sigmoid:
-            // 1 / y as rsqrt(y^2): a reciprocal square root estimate and one Newton step, where a
-            // divide was the kernel's slowest instruction. y^2 = inf gives 0, the limit.
-            acc += weight *
-                   (1.0f + (static_cast<float>(-f.s) * (x - static_cast<float>(f.c))).exp()).square().rsqrt();
+            acc += weight / (1.0f + (static_cast<float>(-f.s) * (x - static_cast<float>(f.c))).exp());
             break;
         case measure_kind::power:
             acc += weight * (static_cast<float>(f.n) * x.log()).exp();
@@ -346,9 +343,13 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
     const int tile_cols = (b.frames + size - 1) / size;
     const int tiles = tile_rows * tile_cols;
     std::mutex visiting;
+    // A kernel and a score buffer per worker, each on cache lines of its own.
+    struct alignas(64) workspace {
+        tile_kernel kernel;
+        std::vector<float> scores;
+    };
     const int workers = worker_count(static_cast<std::size_t>(tiles), options.threads);
-    std::vector<tile_kernel> kernels(static_cast<std::size_t>(workers), tile_kernel(a, b));
-    std::vector<std::vector<float>> scores(static_cast<std::size_t>(workers));
+    std::vector<workspace> spaces(static_cast<std::size_t>(workers), workspace{tile_kernel(a, b), {}});
     parallel_for_workers(static_cast<std::size_t>(tiles), options.threads, [&](int worker, std::size_t t) {
         score_tile tile;
         tile.core_row_begin = static_cast<int>(t / tile_cols) * size;
@@ -359,10 +360,9 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
         tile.row_end = std::min(a.frames, tile.core_row_end + halo);
         tile.col_begin = std::max(0, tile.core_col_begin - halo);
         tile.col_end = std::min(b.frames, tile.core_col_end + halo);
-        auto& own = scores[static_cast<std::size_t>(worker)];
-        kernels[static_cast<std::size_t>(worker)].run(tile.row_begin, tile.row_end, tile.col_begin,
-                                                      tile.col_end, own);
-        tile.scores = own;
+        workspace& space = spaces[static_cast<std::size_t>(worker)];
+        space.kernel.run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, space.scores);
+        tile.scores = space.scores;
         if (options.concurrent_visits) {
             visit(tile);
         } else {
