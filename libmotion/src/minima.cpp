@@ -11,8 +11,8 @@ std::vector<grid_minimum> local_minima(const score_tile& tile, int radius) {
     if (cols <= 0 || tile.core_row_end <= tile.core_row_begin) return {};
     const int first_row = std::max(tile.row_begin, tile.core_row_begin - radius);
     const int last_row = std::min(tile.row_end - 1, tile.core_row_end - 1 + radius);
-    std::vector<float> across;  // row r's window minimum at core column c
-    across.resize(static_cast<std::size_t>(last_row - first_row + 1) * cols);
+    // Row r's window minimum at each core column.
+    std::vector<float> across(static_cast<std::size_t>(last_row - first_row + 1) * cols);
     for (int r = first_row; r <= last_row; ++r) {
         float* out = across.data() + static_cast<std::ptrdiff_t>(r - first_row) * cols;
         const float* row = &tile.scores[static_cast<std::size_t>(r - tile.row_begin) * tile.cols()];
