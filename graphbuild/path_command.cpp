@@ -38,8 +38,9 @@ void add_path_command(CLI::App& app) {
     cmd->add_option("--start-facing", opts->start_facing_degrees,
                     "Start travelling this way, degrees from +Z toward +X (default: along the path; "
                     "with --goal, +Z)");
-    cmd->add_option("--facing-weight", s.facing_weight,
-                    "With --facing: file units² of path error a radian² of facing off costs (default 1e4)")
+    cmd->add_option(
+           "--facing-weight", s.facing_weight,
+           "With --facing: path error, in leg lengths², that a radian² of facing off costs (default 1)")
         ->check(CLI::Range(0.0, 1e12))
         ->needs(facing);
     cmd->add_option("--turn-radius", s.goal_turn_radius,

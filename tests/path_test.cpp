@@ -293,7 +293,7 @@ TEST_CASE("only clips that match, and a facing at the end, are terms of the same
     const Eigen::Vector2d goal(0, 400);
     const auto any_way = motion::reach_goal(g, clips, goal, settings);
     settings.final_facing = std::numbers::pi / 4;
-    settings.facing_weight = 1e6;
+    settings.facing_weight = 100;  // leg lengths² per radian²
     const auto facing = motion::reach_goal(g, clips, goal, settings);
     const auto off = [](double heading) {
         return std::abs(std::remainder(heading - std::numbers::pi / 4, 2 * std::numbers::pi));

@@ -208,12 +208,13 @@ struct search_outcome {
 class path_searcher {
   public:
     path_searcher(const motion_graph& g, const std::vector<edge_motion>& motions, const arc_path& path,
-                  const path_settings& settings, double frame_time)
+                  const path_settings& settings, double frame_time, double unit)
         : graph_(g),
           motions_(motions),
           path_(path),
           settings_(settings),
           out_(g.out_edges()),
+          facing_cost_(settings.facing_weight * unit * unit),
           heading_stride_(
               std::max(1, static_cast<int>(std::lround(0.5 / frame_time / (walk_state::samples - 1))))) {}
 
@@ -272,7 +273,7 @@ class path_searcher {
     double ending_cost(const walk_state& state) const {
         if (!settings_.final_facing) return 0;
         const double off = std::remainder(state.heading() - *settings_.final_facing, 2 * std::numbers::pi);
-        return settings_.facing_weight * off * off;
+        return facing_cost_ * off * off;
     }
 
   private:
@@ -360,6 +361,7 @@ class path_searcher {
     int horizon_ = 0;
     std::uint64_t budget_ = 0;
     std::uint64_t expansions_ = 0;
+    double facing_cost_ = 0;  ///< file units² per radian²
     int heading_stride_ = 1;
 };
 
@@ -433,7 +435,7 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
     const std::vector<edge_motion> motions = edge_motions(g, clips, settings.only);
     const double frame_time = clips.front().frame_time;
     const double unit = auto_length_unit(clips.front().skeleton, find_pelvis(clips.front()));
-    path_searcher searcher(g, motions, path, settings, frame_time);
+    path_searcher searcher(g, motions, path, settings, frame_time, unit);
     const int horizon = std::max(1, static_cast<int>(std::lround(settings.horizon_seconds / frame_time)));
     const int commit = std::max(1, static_cast<int>(std::lround(settings.commit_seconds / frame_time)));
     const auto out = g.out_edges();
@@ -557,7 +559,8 @@ struct path_scorer::state {
           points(p),
           path(p),
           motions(edge_motions(g, c, settings.only)),
-          searcher(g, motions, path, settings, c.front().frame_time) {}
+          searcher(g, motions, path, settings, c.front().frame_time,
+                   auto_length_unit(c.front().skeleton, find_pelvis(c.front()))) {}
 };
 
 path_scorer::path_scorer(const motion_graph& graph, const std::vector<clip>& clips, const floor_path& path,

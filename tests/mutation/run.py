@@ -42,8 +42,11 @@ def main():
 
     # A copy of what git tracks (and what is changed in the work tree), built once.
     files = run(["git", "ls-files", "--cached", "--others", "--exclude-standard"], root).stdout.split()
-    if source.exists():
-        shutil.rmtree(source)
+    # The build goes too: sources are copied with their times, older than the objects a previous
+    # run left, so a build kept from a run that ended on a mutation would keep that mutation.
+    for folder in (source, build):
+        if folder.exists():
+            shutil.rmtree(folder)
     for name in files:
         target = source / name
         target.parent.mkdir(parents=True, exist_ok=True)

@@ -41,10 +41,10 @@ struct path_settings {
     std::string only;
     /// Face this way at the end, radians about the vertical from +Z toward +X; none: any way.
     std::optional<double> final_facing;
-    /// How facing off weighs against the path's squared distances: file units² per radian²,
-    /// added once at the end, >= 0. The default suits centimetres; scale it by the square of
-    /// the units' size for clips in other units.
-    double facing_weight = 1e4;
+    /// How facing off weighs against the path's squared distances, added once at the end, in
+    /// length units² (the leg length's square, docs/metric.md) per radian², >= 0: by default a
+    /// radian off costs as much as one frame a leg length off the path, in any file units.
+    double facing_weight = 1;
     /// reach_goal's route turns toward the goal on a circle of this radius, in length units (the
     /// skeleton's leg length, docs/metric.md), then goes straight to it. In (0, 100].
     double goal_turn_radius = 1;
