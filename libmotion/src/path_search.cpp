@@ -545,22 +545,22 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
 
 struct path_scorer::state {
     const motion_graph& graph;
-    const std::vector<clip>& clips;
     path_settings settings;
-    floor_path points;
     arc_path path;
     std::vector<edge_motion> motions;
     path_searcher searcher;
+    std::vector<floor_alignment> start_placements;  ///< per node; the clips are not kept
 
     state(const motion_graph& g, const std::vector<clip>& c, const floor_path& p, const path_settings& asked)
         : graph(g),
-          clips(c),
           settings(asked),
-          points(p),
           path(p),
           motions(edge_motions(g, c, settings.only)),
           searcher(g, motions, path, settings, c.front().frame_time,
-                   auto_length_unit(c.front().skeleton, find_pelvis(c.front()))) {}
+                   auto_length_unit(c.front().skeleton, find_pelvis(c.front()))) {
+        for (int node = 0; node < static_cast<int>(g.nodes.size()); ++node)
+            start_placements.push_back(start_placement(g, c, node, path, p, settings.start_facing));
+    }
 };
 
 path_scorer::path_scorer(const motion_graph& graph, const std::vector<clip>& clips, const floor_path& path,
@@ -578,8 +578,7 @@ path_scorer::score path_scorer::operator()(int start_node, const std::vector<int
     const motion_graph& g = state_->graph;
     if (start_node < 0 || static_cast<std::size_t>(start_node) >= g.nodes.size())
         throw std::invalid_argument("path_scorer: no node " + std::to_string(start_node));
-    const floor_alignment placement = start_placement(g, state_->clips, start_node, state_->path,
-                                                      state_->points, state_->settings.start_facing);
+    const floor_alignment& placement = state_->start_placements[static_cast<std::size_t>(start_node)];
     walk_state at{start_node, placement, floor_placement(placement)};
     score result;
     for (const int e : edges) {

@@ -85,8 +85,8 @@ path_result follow_path(const motion_graph& graph, const std::vector<clip>& clip
 
 /// Scores walks along a path as follow_path's searches do, for comparing walks and for checking
 /// the search against every walk: the sum over the walk's frames of the squared distance from the
-/// path, plus the facing cost when it reaches the path's end. It holds references to `graph` and
-/// `clips`, which must outlive it; `only` does not restrict the walks it is given.
+/// path, plus the facing cost when it reaches the path's end. It holds a reference to `graph`, which
+/// must outlive it (not to `clips`); `only` does not restrict the walks it is given.
 class path_scorer {
   public:
     struct score {
