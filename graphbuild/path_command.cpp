@@ -19,7 +19,7 @@ namespace graphbuild {
 void add_path_command(CLI::App& app) {
     struct options {
         std::string graph, path, goal, out, log, clips_root, start_clip, only;
-        std::optional<double> facing_degrees, start_facing_degrees;
+        std::optional<double> facing_degrees, start_facing_degrees, steering_degrees;
         int start_frame = 0;
         bool no_foot_lock = false, json = false;
         motion::path_settings settings;
@@ -47,12 +47,16 @@ void add_path_command(CLI::App& app) {
                     "With --goal: the radius of the first turn, in length units (default 1)")
         ->check(CLI::Range(1e-3, 100.0))
         ->needs(goal_option);
+    cmd->add_option("--steering", opts->steering_degrees,
+                    "Degrees per second the walk may turn beyond its clips toward the path; 0: none "
+                    "(default 11.5)")
+        ->check(CLI::Range(0.0, 57.29));
     cmd->add_option("--only", opts->only, "Play only clips whose names match this glob, e.g. 'walk*'");
-    cmd->add_option("--horizon", s.horizon_seconds, "Seconds each search looks ahead (default 5)")
+    cmd->add_option("--horizon", s.horizon_seconds, "Seconds each search looks ahead (default 4)")
         ->check(CLI::Range(1e-3, 60.0));
     cmd->add_option("--commit", s.commit_seconds, "Seconds of each search's best walk kept (default 0.5)")
         ->check(CLI::Range(1e-3, 60.0));
-    cmd->add_option("--max-expansions", s.max_expansions, "Edges one search may expand (default 300000)")
+    cmd->add_option("--max-expansions", s.max_expansions, "Edges one search may expand (default 150000)")
         ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
     auto* start_clip = cmd->add_option("--start-clip", opts->start_clip,
                                        "Start in this clip (default: where the path is best begun)");
@@ -71,6 +75,7 @@ void add_path_command(CLI::App& app) {
         settings.playing.foot_lock = !opts->no_foot_lock;
         settings.only = opts->only;
         if (opts->facing_degrees) settings.final_facing = *opts->facing_degrees * std::numbers::pi / 180;
+        if (opts->steering_degrees) settings.steering_rate = *opts->steering_degrees * std::numbers::pi / 180;
         if (opts->start_facing_degrees)
             settings.start_facing = *opts->start_facing_degrees * std::numbers::pi / 180;
         motion::refuse_clobbering({opts->graph, opts->path}, {opts->out, opts->log});
@@ -122,7 +127,8 @@ void add_path_command(CLI::App& app) {
                 {"horizon_seconds", "--horizon"},       {"commit_seconds", "--commit"},
                 {"max_expansions", "--max-expansions"}, {"final_facing", "--facing"},
                 {"start_facing", "--start-facing"},     {"facing_weight", "--facing-weight"},
-                {"goal_turn_radius", "--turn-radius"},  {"start_node", "--start-clip"}};
+                {"goal_turn_radius", "--turn-radius"},  {"start_node", "--start-clip"},
+                {"steering_rate", "--steering"}};
             const auto option = option_of.find(e.field());
             throw motion::settings_error(option == option_of.end() ? e.field() : option->second, e.message());
         }

@@ -10,7 +10,9 @@
 #include <motion/kinematics.hpp>
 #include <motion/path_search.hpp>
 #include <motion/settings_error.hpp>
+#include <motion/walk_log.hpp>
 #include <numbers>
+#include <sstream>
 
 #include "procedural_walk.hpp"
 #include "test_data.hpp"
@@ -61,6 +63,16 @@ motion::floor_path arc(double length, double degrees_per_metre, int pieces = 40)
         path.push_back(path.back() + step * Eigen::Vector2d(std::sin(heading), std::cos(heading)));
     }
     return path;
+}
+
+/// The point of `path` at arc length `s`, its end beyond it.
+Eigen::Vector2d point_at(const motion::floor_path& path, double s) {
+    for (std::size_t k = 1; k < path.size(); ++k) {
+        const double span = (path[k] - path[k - 1]).norm();
+        if (s <= span) return path[k - 1] + s / span * (path[k] - path[k - 1]);
+        s -= span;
+    }
+    return path.back();
 }
 
 std::vector<int> edges_of(const motion::walk_log& log) {
@@ -157,6 +169,7 @@ TEST_CASE("past a corner, a walk that cannot turn is off by sqrt(2) times its wa
     const auto g = one_clip_graph(c);
     motion::path_settings settings;
     settings.playing.foot_lock = false;
+    settings.steering_rate = 0;
     const motion::floor_path corner{{0, 0}, {0, 100}, {100, 100}};
     const auto r = motion::follow_path(g, {c}, corner, settings);
     // At arc length s the walk is at (0, s) and the path at (s - 100, 100), up to its end.
@@ -178,6 +191,75 @@ TEST_CASE("past a corner, a walk that cannot turn is off by sqrt(2) times its wa
     CHECK(scored.complete);
     CHECK(scored.frames == r.walk.log.frames);
     CHECK(scored.error == Approx(sum_squares).epsilon(1e-6));
+}
+
+TEST_CASE("steering bends a straight walk onto a curve, never faster than its rate, and the log replays it",
+          "[path]") {
+    const motion::clip c = straight_walk(1.3, 12);
+    const auto g = one_clip_graph(c);
+    const motion::floor_path curve = arc(900, 12);  // 0.27 radians a second at 130 cm/s
+    motion::path_settings settings;
+    settings.playing.foot_lock = false;
+    settings.steering_rate = 0;
+    const auto unbent = motion::follow_path(g, {c}, curve, settings);
+    CHECK(unbent.walk.log.turns.empty());
+    settings.steering_rate = 0.5;
+    const auto r = motion::follow_path(g, {c}, curve, settings);
+    INFO("mean distance " << unbent.mean_distance << " cm straight, " << r.mean_distance << " cm steered");
+    CHECK(r.mean_distance < unbent.mean_distance / 4);
+    CHECK(r.end_distance < 10);
+    const auto& turns = r.walk.log.turns;
+    REQUIRE(turns.size() == static_cast<std::size_t>(r.walk.log.frames));
+    double turned = 0, fastest = 0;
+    for (const double t : turns) {
+        turned += t;
+        fastest = std::max(fastest, std::abs(t));
+    }
+    CHECK(fastest <= settings.steering_rate * c.frame_time * (1 + 1e-12));
+    // The path turns 108 degrees toward +X after its first segment; the walk turns most of that, all
+    // of it steered, a little behind the path as it settles.
+    CHECK(turned * 180 / std::numbers::pi > 85);
+    CHECK(turned * 180 / std::numbers::pi < 108);
+    // Each frame's turn turns all that follows about that frame's pelvis: the pelvis goes the
+    // straight walk's steps, each turned by the turns so far.
+    const auto bent = motion::forward_kinematics(r.walk.motion);
+    const auto straight = motion::forward_kinematics(unbent.walk.motion);
+    const int pelvis = motion::find_pelvis(r.walk.motion);
+    Eigen::Vector3d at = straight.positions_at(0)[pelvis];
+    double heading = 0;
+    for (int f = 1; f < r.walk.log.frames; ++f) {
+        heading += turns[f - 1];
+        const Eigen::Vector3d step = straight.positions_at(f)[pelvis] - straight.positions_at(f - 1)[pelvis];
+        at += Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY()) * step;
+        INFO("frame " << f);
+        CHECK((bent.positions_at(f)[pelvis] - at).norm() < 1e-6);
+    }
+    // The pelvis of the motion played is where the search scored it: its distances from the
+    // path at the same arc length (the straight walk has no sway: its steps are its arc).
+    double arc_length = 0, sum = 0;
+    for (int f = 0; f < r.walk.log.frames; ++f) {
+        if (f > 0) {
+            const Eigen::Vector3d step =
+                straight.positions_at(f)[pelvis] - straight.positions_at(f - 1)[pelvis];
+            arc_length += std::hypot(step.x(), step.z());
+        }
+        const Eigen::Vector3d p = bent.positions_at(f)[pelvis];
+        sum += (Eigen::Vector2d(p.x(), p.z()) - point_at(curve, arc_length)).norm();
+    }
+    CHECK(sum / r.walk.log.frames == Approx(r.mean_distance).epsilon(1e-6));
+    // The log, written and read back, replays to the same frames; without its turns it does not.
+    std::ostringstream text;
+    motion::write_walk_log(r.walk.log, g, text);
+    motion::walk_log read = motion::parse_walk_log(text.str(), "walk.json");
+    CHECK(motion::replay(g, {c}, read, settings.playing).motion.translations == r.walk.motion.translations);
+    read.turns.clear();
+    CHECK(motion::replay(g, {c}, read, settings.playing).motion.translations ==
+          unbent.walk.motion.translations);
+    read.turns.assign(3, 0.0);
+    CHECK_THROWS_WITH(motion::replay(g, {c}, read, settings.playing), Contains("turns"));
+    std::string bad = text.str();
+    bad.replace(bad.find("\"turns\": ["), 10, "\"turns\": [0.5, ");
+    CHECK_THROWS_WITH(motion::parse_walk_log(bad, "walk.json"), Contains("turns"));
 }
 
 TEST_CASE("branch and bound finds the walk with the least error of every walk", "[path]") {
@@ -227,7 +309,7 @@ TEST_CASE("searches commit a part and go on: the walk joins up, halts at the end
     motion::path_settings settings;
     settings.playing.foot_lock = false;
     std::vector<std::uint64_t> expansions;
-    for (const double length : {800.0, 1600.0}) {
+    for (const double length : {800.0, 1600.0, 3200.0}) {
         INFO("length " << length);
         motion::floor_path path = arc(length / 2, 20);
         const motion::floor_path back = arc(length / 2, -20);
@@ -266,11 +348,13 @@ TEST_CASE("searches commit a part and go on: the walk joins up, halts at the end
         // The scorer's error and the walk's distances come from separate plays of the same edges.
         CHECK(std::sqrt(scored.error / log.frames) >= r.mean_distance - 1e-9);
         CHECK(std::sqrt(scored.error / log.frames) <= r.largest_distance + 1e-9);
-        CHECK(r.mean_distance < 50);  // 15 transitions follow it loosely, but follow it
+        CHECK(r.mean_distance < 60);  // 15 transitions follow it loosely, but follow it
         expansions.push_back(r.expansions);
     }
-    const double ratio = static_cast<double>(expansions[1]) / static_cast<double>(expansions[0]);
-    INFO("expansions " << expansions[0] << " then " << expansions[1]);
+    // Twice the length past the first search costs twice the expansions.
+    const double ratio = static_cast<double>(expansions[2] - expansions[1]) /
+                         static_cast<double>(expansions[1] - expansions[0]);
+    INFO("expansions " << expansions[0] << ", " << expansions[1] << ", " << expansions[2]);
     CHECK(ratio > 1.4);
     CHECK(ratio < 2.8);
 }

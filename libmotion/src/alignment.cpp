@@ -19,6 +19,14 @@ floor_alignment floor_alignment::after(const floor_alignment& inner) const {
     return {std::remainder(theta + inner.theta, 2 * std::numbers::pi), shift.x(), shift.z()};
 }
 
+floor_alignment turn_about(const Eigen::Vector3d& centre, double theta) {
+    floor_alignment turn{theta, 0, 0};
+    const Eigen::Vector3d moved = turn.apply(centre);
+    turn.x0 = centre.x() - moved.x();
+    turn.z0 = centre.z() - moved.z();
+    return turn;
+}
+
 detail::floor_fit detail::fit_frames(const frame_features& a, const frame_features& b, int i, int j) {
     const auto window = detail::window_around(i, j, a.window_half, a.frames, b.frames);
     detail::floor_sums s;

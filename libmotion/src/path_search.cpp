@@ -168,6 +168,11 @@ struct floor_placement {
     Eigen::Vector2d operator()(const Eigen::Vector2d& p) const { return turn * p + shift; }
 };
 
+/// A steering turn about the vertical, with its cosine and sine.
+struct turn_step {
+    double angle = 0, cos = 1, sin = 0;
+};
+
 /// Where a walk stands between edges.
 struct walk_state {
     int node = 0;
@@ -179,6 +184,7 @@ struct walk_state {
     Eigen::Vector2d last_pelvis{0, 0};  ///< where the pelvis is
     bool started = false;
     int frames = 0;
+    turn_step turn{};  ///< the steering turn of each frame since the last choice
     /// The travel every heading_stride frames over the last half second, oldest first once
     /// full: the way the walk goes.
     static constexpr int samples = 16;
@@ -189,12 +195,13 @@ struct walk_state {
         recent[recorded % samples] = p;
         ++recorded;
     }
-    /// The way it travels, radians about the vertical from +Z toward +X.
-    double heading() const {
-        if (recorded < 2) return 0;
-        const Eigen::Vector2d oldest = recent[recorded < samples ? 0 : recorded % samples];
-        return heading_of(last - oldest);
+    /// The way it travels: over the last half second, or zero before it has gone anywhere.
+    Eigen::Vector2d going() const {
+        if (recorded < 2) return Eigen::Vector2d::Zero();
+        return last - recent[recorded < samples ? 0 : recorded % samples];
     }
+    /// The same as an angle, radians about the vertical from +Z toward +X.
+    double heading() const { return heading_of(going()); }
 };
 
 /// The best walk of a search: its edges, its error, whether it reached the path's end.
@@ -215,6 +222,12 @@ class path_searcher {
           settings_(settings),
           out_(g.out_edges()),
           facing_cost_(settings.facing_weight * unit * unit),
+          frame_time_(frame_time),
+          lookahead_(unit),
+          most_turn_{settings.steering_rate * frame_time, std::cos(settings.steering_rate * frame_time),
+                     std::sin(settings.steering_rate * frame_time)},
+          most_off_tan_(std::tan(settings.steering_rate * settle_seconds)),
+          steer_frames_(std::max(1, static_cast<int>(std::lround(steer_seconds / frame_time)))),
           heading_stride_(
               std::max(1, static_cast<int>(std::lround(0.5 / frame_time / (walk_state::samples - 1))))) {}
 
@@ -238,29 +251,56 @@ class path_searcher {
     }
 
     /// Plays one edge from `state`: the state after it, adding each frame's squared distance to
-    /// `error`, stopping at `horizon` frames or where the walk halts (then `complete`). With
-    /// `distances`, each frame's distance is appended.
+    /// `error`, stopping at `horizon` frames or where the walk halts (then `complete`). The walk
+    /// steers by a turn a frame, chosen anew every steer_frames_ frames of the walk. With
+    /// `distances` and `turns`, each frame's distance and turn are appended.
     walk_state advance(const walk_state& state, int e, double& error, bool& complete, int horizon,
-                       std::vector<double>* distances = nullptr) const {
+                       std::vector<double>* distances = nullptr, std::vector<double>* turns = nullptr) const {
         walk_state next = state;
         const edge_motion& m = motions_[e];
+        // The hot fields in locals: through `next` and `error` each frame would wait on the last's stores.
+        floor_placement placing = next.placing;
+        double arc = next.arc, added = 0, turned = 0;
+        turn_step turn = next.turn;
+        Eigen::Matrix2d about;
+        about << turn.cos, turn.sin, -turn.sin, turn.cos;
         for (std::size_t k = 0; k < m.pelvis.size(); ++k) {
-            const Eigen::Vector2d way = next.placing(m.travel[k]);
-            if (next.started) next.arc += (way - next.last).norm();
+            if (next.frames % steer_frames_ == 0) {
+                turn = steering(next, arc);
+                about << turn.cos, turn.sin, -turn.sin, turn.cos;
+            }
+            const Eigen::Vector2d way = placing(m.travel[k]);
+            if (next.started) arc += (way - next.last).norm();
             next.started = true;
             next.last = way;
             if (next.frames % heading_stride_ == 0) next.record(way);
-            next.last_pelvis = next.placing(m.pelvis[k]);
-            const double d = (next.last_pelvis - path_.at(next.arc, next.segment)).norm();
-            error += d * d;
+            const Eigen::Vector2d pelvis = placing(m.pelvis[k]);
+            next.last_pelvis = pelvis;
+            const double d = (pelvis - path_.at(arc, next.segment)).norm();
+            added += d * d;
             if (distances) distances->push_back(d);
+            if (turns) turns->push_back(turn.angle);
+            if (turn.angle != 0) {
+                // All that follows turns about this frame's pelvis, which stays where it is: as
+                // turn_about(pelvis, angle).after(placement), without its trigonometry.
+                placing.turn = about * placing.turn;
+                placing.shift = about * (placing.shift - pelvis) + pelvis;
+                turned += turn.angle;
+            }
             ++next.frames;
-            if (next.arc >= path_.length()) {
+            if (arc >= path_.length()) {
                 complete = true;
                 break;
             }
             if (next.frames >= horizon) break;
         }
+        error += added;
+        next.arc = arc;
+        next.turn = turn;
+        next.placing = placing;
+        if (turned != 0)
+            next.placement = {std::remainder(next.placement.theta + turned, 2 * std::numbers::pi),
+                              placing.shift.x(), placing.shift.y()};
         if (graph_.edges[e].kind == edge_kind::transition) {
             next.placement = next.placement.after(m.moves);
             next.placing = floor_placement(next.placement);
@@ -277,6 +317,30 @@ class path_searcher {
     }
 
   private:
+    /// The steering turn for each frame of the next edge: toward the path point a length unit
+    /// ahead of the walk's arc length, a heading error corrected over settle_seconds, at most
+    /// steering_rate.
+    turn_step steering(const walk_state& state, double arc) const {
+        if (most_turn_.angle == 0) return {};
+        std::size_t segment = state.segment;
+        const Eigen::Vector2d ahead = path_.at(arc + lookahead_, segment) - state.last;
+        const Eigen::Vector2d going = state.going();
+        const double tiny = 1e-12 * lookahead_ * lookahead_;
+        if (going.squaredNorm() <= tiny || ahead.squaredNorm() <= tiny) return {};
+        // The angle from the way it goes to the way ahead, from +Z toward +X as headings turn.
+        const double along = ahead.dot(going), across = ahead.x() * going.y() - ahead.y() * going.x();
+        // An angle whose correction reaches the most turn is not measured: most edges of a
+        // walk steering hard need no trigonometry.
+        if (along <= 0 || std::abs(across) >= most_off_tan_ * along)
+            return across >= 0 ? most_turn_ : turn_step{-most_turn_.angle, most_turn_.cos, -most_turn_.sin};
+        const double angle = std::atan2(across, along) * frame_time_ / settle_seconds;
+        return {angle, std::cos(angle), std::sin(angle)};
+    }
+    static constexpr double settle_seconds = 0.5;
+    /// How often the turn is chosen: a tenth of a second is smooth to the eye, and a choice every
+    /// frame (a lookup, an angle, a sine and cosine) slowed the search by half.
+    static constexpr double steer_seconds = 0.1;
+
     struct step {
         int start;
         int edge;
@@ -362,6 +426,11 @@ class path_searcher {
     std::uint64_t budget_ = 0;
     std::uint64_t expansions_ = 0;
     double facing_cost_ = 0;  ///< file units² per radian²
+    double frame_time_ = 0;
+    double lookahead_ = 0;     ///< file units: a length unit
+    turn_step most_turn_;      ///< steering_rate over a frame
+    double most_off_tan_ = 0;  ///< the tangent of the heading error that needs the most turn
+    int steer_frames_ = 1;
     int heading_stride_ = 1;
 };
 
@@ -422,6 +491,8 @@ void path_settings::validate() const {
     require(std::isfinite(facing_weight) && facing_weight >= 0, "facing_weight", "a number >= 0");
     require(std::isfinite(goal_turn_radius) && goal_turn_radius > 0 && goal_turn_radius <= 100,
             "goal_turn_radius", "in (0, 100]");
+    require(std::isfinite(steering_rate) && steering_rate >= 0 && steering_rate <= 1, "steering_rate",
+            "in [0, 1] radians per second");
     playing.validate();
 }
 
@@ -504,7 +575,8 @@ path_result follow_path(const motion_graph& g, const std::vector<clip>& clips, c
         for (const int e : best.edges) {
             double error = 0;
             const int before = state.frames;
-            state = searcher.advance(state, e, error, complete, std::numeric_limits<int>::max(), &distances);
+            state = searcher.advance(state, e, error, complete, std::numeric_limits<int>::max(), &distances,
+                                     settings.steering_rate > 0 ? &log.turns : nullptr);
             walk_segment segment;
             segment.edge = e;
             segment.kind = g.edges[e].kind;

@@ -70,6 +70,9 @@ class walk_player {
   public:
     walk_player(const motion_graph& graph, const std::vector<clip>& clips, const synthesis_settings& settings)
         : graph_(graph), clips_(clips), settings_(settings), pelvis_(find_pelvis(clips.front())) {
+        const skeleton& bones = clips.front().skeleton;
+        for (int k = bones.points[pelvis_].parent; k >= 0; k = bones.points[k].parent)
+            rest_above_ += bones.points[k].offset;
         if (clips.size() != graph.clips.size())
             throw input_error("graph", "has " + std::to_string(graph.clips.size()) + " clips, given " +
                                            std::to_string(clips.size()));
@@ -105,6 +108,9 @@ class walk_player {
         return turn;
     }
 
+    /// Turns the walk about its pelvis by turns[f] radians at output frame f (walk_log::turns).
+    void steer(std::vector<double> turns) { log_.turns = std::move(turns); }
+
     int frames() const { return static_cast<int>(poses_.size()); }
 
     /// Plays edge `e` and logs it.
@@ -121,7 +127,7 @@ class walk_player {
             segment.first_frame = from.frame;
             segment.end_frame = graph_.nodes[edge.to].frame;
             for (int f = from.frame; f < segment.end_frame; ++f) {
-                poses_.push_back(placed_pose(c, f, placement_, pelvis_));
+                add(placed_pose(c, f, placement_, pelvis_));
                 add_contacts(from.clip, f, from.clip, f, 1.0);
             }
         } else {
@@ -139,8 +145,8 @@ class walk_player {
             const clip& a = clips_[c.from_clip];
             const clip& b = clips_[c.to_clip];
             for (const auto& s : blend_samples(t.curve)) {
-                poses_.push_back(blend_poses(placed_pose(a, s.a, placement_, pelvis_),
-                                             placed_pose(b, s.b, target, pelvis_), s.weight));
+                add(blend_poses(placed_pose(a, s.a, placement_, pelvis_),
+                                placed_pose(b, s.b, target, pelvis_), s.weight));
                 add_contacts(c.from_clip, static_cast<int>(std::lround(s.a)), c.to_clip,
                              static_cast<int>(std::lround(s.b)), s.weight);
             }
@@ -182,6 +188,18 @@ class walk_player {
     }
 
   private:
+    /// Adds an output frame, turned by all the turns up to and including its own.
+    void add(pose p) {
+        const std::size_t f = poses_.size();
+        if (f < log_.turns.size()) {
+            const Eigen::Vector3d pelvis = p.translations[pelvis_] + rest_above_;
+            bend_ = turn_about(bend_.apply(pelvis), log_.turns[f]).after(bend_);
+            p.rotations[pelvis_] = bend_.rotation() * p.rotations[pelvis_];
+            p.translations[pelvis_] = bend_.apply(pelvis) - rest_above_;
+        }
+        poses_.push_back(std::move(p));
+    }
+
     /// How planted each foot is at the frame just played: the two sources' contacts by their weight.
     void add_contacts(int clip_a, int frame_a, int clip_b, int frame_b, double weight) {
         if (!settings_.foot_lock) return;
@@ -195,6 +213,8 @@ class walk_player {
     const std::vector<clip>& clips_;
     const synthesis_settings& settings_;
     int pelvis_;
+    Eigen::Vector3d rest_above_ = Eigen::Vector3d::Zero();  ///< the offsets of the joints above the pelvis
+    floor_alignment bend_;                                  ///< all the turns so far
     std::vector<leg> legs_;
     std::vector<std::vector<std::vector<bool>>> contacts_;  ///< per clip, per leg, per frame
     std::vector<std::vector<double>> planted_;              ///< per leg, per output frame
@@ -263,6 +283,9 @@ synthesis_result replay(const motion_graph& g, const std::vector<clip>& clips, c
     if (log.start_node < 0 || static_cast<std::size_t>(log.start_node) >= g.nodes.size())
         throw input_error("log", "start_node: not a node of the graph");
     player.start(log.start_node, log.start_placement);
+    if (!log.turns.empty() && log.turns.size() != static_cast<std::size_t>(log.frames))
+        throw input_error("log", "turns: expected one per frame, " + std::to_string(log.frames));
+    player.steer(log.turns);
     int node = log.start_node;
     for (std::size_t k = 0; k < log.segments.size(); ++k) {
         const int e = log.segments[k].edge;

@@ -31,22 +31,23 @@ void write_walk_log(const walk_log& log, const motion_graph& graph, std::ostream
         j["output"] = {s.output_begin, s.output_end};
         segments.push_back(std::move(j));
     }
-    const json doc{{"format", "motiongraph-walk/1"},
-                   {"frames", log.frames},
-                   {"frame_time", log.frame_time},
-                   {"start_node", log.start_node},
-                   {"start_placement",
-                    {{"theta", log.start_placement.theta},
-                     {"x0", log.start_placement.x0},
-                     {"z0", log.start_placement.z0}}},
-                   {"segments", std::move(segments)}};
+    json doc{{"format", "motiongraph-walk/1"},
+             {"frames", log.frames},
+             {"frame_time", log.frame_time},
+             {"start_node", log.start_node},
+             {"start_placement",
+              {{"theta", log.start_placement.theta},
+               {"x0", log.start_placement.x0},
+               {"z0", log.start_placement.z0}}},
+             {"segments", std::move(segments)}};
+    if (!log.turns.empty()) doc["turns"] = log.turns;
     out << doc.dump(1) << "\n";
 }
 
 walk_log parse_walk_log(std::string_view text, const std::string& source) {
     const detail::json_document document(text, source);
     const detail::json_field root(document);
-    root.allow_only({"format", "frames", "frame_time", "start_node", "start_placement", "segments"});
+    root.allow_only({"format", "frames", "frame_time", "start_node", "start_placement", "segments", "turns"});
     const detail::json_field format = root.member("format");
     if (format.string() != "motiongraph-walk/1") format.fail("expected \"motiongraph-walk/1\"");
     constexpr std::int64_t most = 100'000'000;
@@ -90,6 +91,12 @@ walk_log parse_walk_log(std::string_view text, const std::string& source) {
         out.output_begin = static_cast<int>(output[0].integer(0, most));
         out.output_end = static_cast<int>(output[1].integer(out.output_begin, most));
         log.segments.push_back(out);
+    }
+    if (root.has("turns")) {
+        const detail::json_field turns = root.member("turns");
+        for (const auto& t :
+             turns.items(static_cast<std::size_t>(log.frames), static_cast<std::size_t>(log.frames)))
+            log.turns.push_back(t.number(-1, 1));
     }
     return log;
 }

@@ -22,6 +22,9 @@ struct floor_alignment {
     floor_alignment after(const floor_alignment& inner) const;
 };
 
+/// The turn by `theta` radians about the vertical through `centre`, which it leaves in place.
+floor_alignment turn_about(const Eigen::Vector3d& centre, double theta);
+
 /// The closed-form least-squares alignment for frame pair (i, j) over the window of 2h + 1
 /// frames centred on i in A and j in B (only pairs whose two frames exist), weighted by the
 /// positions term's weights. In the clips' own file coordinates.

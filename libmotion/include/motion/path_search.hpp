@@ -26,12 +26,12 @@ floor_path load_floor_path(const std::filesystem::path& path);
 
 struct path_settings {
     /// Each search looks this far ahead, in seconds of motion, in (0, 60].
-    double horizon_seconds = 5;
+    double horizon_seconds = 4;
     /// Of the best walk found, this much is kept before searching again (at least one edge), in
     /// (0, horizon_seconds].
     double commit_seconds = 0.5;
     /// A search stops after expanding this many edges and keeps the best walk it has. >= 1.
-    std::uint64_t max_expansions = 300'000;
+    std::uint64_t max_expansions = 150'000;
     /// Start at this node; none: the node whose best walk over the first horizon fits the path best.
     std::optional<int> start_node;
     /// Start travelling this way, radians about the vertical from +Z toward +X; none: along the
@@ -48,6 +48,11 @@ struct path_settings {
     /// reach_goal's route turns toward the goal on a circle of this radius, in length units (the
     /// skeleton's leg length, docs/metric.md), then goes straight to it. In (0, 100].
     double goal_turn_radius = 1;
+    /// The walk may turn about its pelvis, beyond what its clips turn, by at most this many
+    /// radians per second toward the path a length unit ahead (steering: the clips' turns are a
+    /// few fixed curves, a path any curve), in [0, 1]; 0: not at all. The planted feet stay put
+    /// (foot lock); the turns are in the walk's log.
+    double steering_rate = 0.2;
     /// How the chosen walk is played: only foot_lock, lock and fps apply (the search picks the
     /// start and the length); the rest are validated but not used.
     synthesis_settings playing;

@@ -30,8 +30,8 @@ struct scoring_options {
     /// Frames per side of a tile's core; 0: the kernel's choice, a core that with its halo on
     /// both sides fills whole column blocks (64 frames without a halo, 62 with a halo of 1).
     int tile_size = 0;
-    int threads = 0;     ///< 0: all cores
-    int halo = 0;        ///< frames of overlap scored around each core
+    int threads = 0;  ///< 0: all cores
+    int halo = 0;     ///< frames of overlap scored around each core
     /// Call the visitor from the worker threads at once: for visitors that do real work per tile
     /// and lock only around what they share.
     bool concurrent_visits = false;

@@ -32,6 +32,9 @@ struct walk_log {
     int frames = 0;                   ///< output frames at the graph's rate
     double frame_time = 0;            ///< the graph's
     std::vector<walk_segment> segments;
+    /// Radians the walk turns about its pelvis at each output frame, beyond what its clips turn
+    /// (path_search.hpp: steering); empty: none. A turn bends all that follows, as a whole.
+    std::vector<double> turns;
 };
 
 /// The log as JSON, with the clips' names; same log, same bytes.
