@@ -1,6 +1,7 @@
 // Walks that follow a path or reach a goal: the error terms, the branch and bound against every
 // walk, the incremental commit, the halting rule and PATH.json.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
@@ -247,6 +248,15 @@ TEST_CASE("steering bends a straight walk onto a curve, never faster than its ra
         sum += (Eigen::Vector2d(p.x(), p.z()) - point_at(curve, arc_length)).norm();
     }
     CHECK(sum / r.walk.log.frames == Approx(r.mean_distance).epsilon(1e-6));
+    // Started facing 90 degrees off (along -X), the walk turns back toward the path (its heading
+    // grows) at the most rate, never faster.
+    settings.start_facing = -std::numbers::pi / 2;
+    const auto off = motion::follow_path(g, {c}, curve, settings);
+    const std::vector<double> first_second(off.walk.log.turns.begin(), off.walk.log.turns.begin() + 30);
+    for (const double t : first_second) CHECK(t >= 0);
+    CHECK(*std::max_element(first_second.begin(), first_second.end()) ==
+          Approx(settings.steering_rate * c.frame_time).epsilon(1e-12));
+    settings.start_facing.reset();
     // The log, written and read back, replays to the same frames; without its turns it does not.
     std::ostringstream text;
     motion::write_walk_log(r.walk.log, g, text);
@@ -266,7 +276,10 @@ TEST_CASE("branch and bound finds the walk with the least error of every walk", 
     const auto& [clips, g] = turning_walks();
     REQUIRE(g.transitions.size() >= 4);
     const auto out = g.out_edges();
+    const double steering = GENERATE(0.0, 0.2);
+    INFO("steering " << steering << " radians a second");
     motion::path_settings settings;
+    settings.steering_rate = steering;
     settings.horizon_seconds = 10;  // every walk reaches the path's end within the first search
     settings.commit_seconds = 10;
     settings.max_expansions = 100'000'000;

@@ -317,9 +317,9 @@ class path_searcher {
     }
 
   private:
-    /// The steering turn for each frame of the next edge: toward the path point a length unit
-    /// ahead of the walk's arc length, a heading error corrected over settle_seconds, at most
-    /// steering_rate.
+    /// The steering turn for each of the next steer_frames_ frames: toward the path point a
+    /// length unit ahead of the walk's arc length, a heading error corrected over
+    /// settle_seconds, at most steering_rate.
     turn_step steering(const walk_state& state, double arc) const {
         if (most_turn_.angle == 0) return {};
         std::size_t segment = state.segment;
@@ -329,7 +329,7 @@ class path_searcher {
         if (going.squaredNorm() <= tiny || ahead.squaredNorm() <= tiny) return {};
         // The angle from the way it goes to the way ahead, from +Z toward +X as headings turn.
         const double along = ahead.dot(going), across = ahead.x() * going.y() - ahead.y() * going.x();
-        // An angle whose correction reaches the most turn is not measured: most edges of a
+        // An angle whose correction reaches the most turn is not measured: most choices of a
         // walk steering hard need no trigonometry.
         if (along <= 0 || std::abs(across) >= most_off_tan_ * along)
             return across >= 0 ? most_turn_ : turn_step{-most_turn_.angle, most_turn_.cos, -most_turn_.sin};
