@@ -264,8 +264,12 @@ class path_searcher {
         turn_step turn = next.turn;
         Eigen::Matrix2d about;
         about << turn.cos, turn.sin, -turn.sin, turn.cos;
+        // Frames to the next steering choice and heading sample: one division an edge, not two a frame.
+        int to_steer = (steer_frames_ - next.frames % steer_frames_) % steer_frames_;
+        int to_record = (heading_stride_ - next.frames % heading_stride_) % heading_stride_;
         for (std::size_t k = 0; k < m.pelvis.size(); ++k) {
-            if (next.frames % steer_frames_ == 0) {
+            if (to_steer-- == 0) {
+                to_steer = steer_frames_ - 1;
                 turn = steering(next, arc);
                 about << turn.cos, turn.sin, -turn.sin, turn.cos;
             }
@@ -273,7 +277,10 @@ class path_searcher {
             if (next.started) arc += (way - next.last).norm();
             next.started = true;
             next.last = way;
-            if (next.frames % heading_stride_ == 0) next.record(way);
+            if (to_record-- == 0) {
+                to_record = heading_stride_ - 1;
+                next.record(way);
+            }
             const Eigen::Vector2d pelvis = placing(m.pelvis[k]);
             next.last_pelvis = pelvis;
             const double d = (pelvis - path_.at(arc, next.segment)).norm();
