@@ -1,5 +1,6 @@
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -75,7 +76,13 @@ void add_path_command(CLI::App& app) {
         settings.playing.foot_lock = !opts->no_foot_lock;
         settings.only = opts->only;
         if (opts->facing_degrees) settings.final_facing = *opts->facing_degrees * std::numbers::pi / 180;
-        if (opts->steering_degrees) settings.steering_rate = *opts->steering_degrees * std::numbers::pi / 180;
+        if (opts->steering_degrees) {
+            // CLI::Range lets NaN through, and validate() would name it in radians.
+            if (std::isnan(*opts->steering_degrees))
+                throw CLI::ValidationError("--steering",
+                                           "expected degrees a second in [0, 57.29], found nan");
+            settings.steering_rate = *opts->steering_degrees * std::numbers::pi / 180;
+        }
         if (opts->start_facing_degrees)
             settings.start_facing = *opts->start_facing_degrees * std::numbers::pi / 180;
         motion::refuse_clobbering({opts->graph, opts->path}, {opts->out, opts->log});

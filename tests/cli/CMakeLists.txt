@@ -270,6 +270,13 @@ cli_test(path_out_is_the_path EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.js
          STDERR "graphbuild: error: ${work}/line.json: is also an input of this run; it would be overwritten")
 cli_test(path_commit_past_horizon EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --horizon 1 --commit 2 --out ${work}/never.bvh
          STDERR "graphbuild: error: --commit: must be in (0, the horizon]")
+cli_test(path_steering_nan EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --steering nan --out ${work}/never.bvh
+         NO_FILE ${work}/never.bvh
+         STDERR "graphbuild: error: --steering: expected degrees a second in [0, 57.29], found nan\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(path_steering_too_fast EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --steering 90 --out ${work}/never.bvh
+         NO_FILE ${work}/never.bvh STDERR_MATCHES "^graphbuild: error: --steering: Value 90 not in range")
+cli_test(path_steering_logged EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out ${work}/steered.bvh
+         --log ${work}/steered_log.json FILE ${work}/steered_log.json "\"turns\": \\[")
 cli_test(path_to_stdout EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out -
          STDOUT "^HIERARCHY\n.*[0-9]\n$" STDERR_MATCHES "^[0-9.]+ s of motion")
 cli_test(path_out_and_log_on_stdout EXIT 1 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out - --log -
