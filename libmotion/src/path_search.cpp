@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <motion/blend.hpp>
 #include <motion/files.hpp>
@@ -253,9 +254,11 @@ class path_searcher {
     /// Plays one edge from `state`: the state after it, adding each frame's squared distance to
     /// `error`, stopping at `horizon` frames or where the walk halts (then `complete`). The walk
     /// steers by a turn a frame, chosen anew every steer_frames_ frames of the walk. With
-    /// `distances` and `turns`, each frame's distance and turn are appended.
+    /// `distances` and `turns`, each frame's distance and turn are appended. Once `error` reaches
+    /// `bound` it stops where it is: a walk that cannot win needs no more frames.
     walk_state advance(const walk_state& state, int e, double& error, bool& complete, int horizon,
-                       std::vector<double>* distances = nullptr, std::vector<double>* turns = nullptr) const {
+                       std::vector<double>* distances = nullptr, std::vector<double>* turns = nullptr,
+                       double bound = std::numeric_limits<double>::infinity()) const {
         walk_state next = state;
         const edge_motion& m = motions_[e];
         // The hot fields in locals: through `next` and `error` each frame would wait on the last's stores.
@@ -283,9 +286,9 @@ class path_searcher {
             }
             const Eigen::Vector2d pelvis = placing(m.pelvis[k]);
             next.last_pelvis = pelvis;
-            const double d = (pelvis - path_.at(arc, next.segment)).norm();
-            added += d * d;
-            if (distances) distances->push_back(d);
+            const double squared = (pelvis - path_.at(arc, next.segment)).squaredNorm();
+            added += squared;
+            if (distances) distances->push_back(std::sqrt(squared));
             if (turns) turns->push_back(turn.angle);
             if (turn.angle != 0) {
                 // All that follows turns about this frame's pelvis, which stays where it is: as
@@ -299,7 +302,7 @@ class path_searcher {
                 complete = true;
                 break;
             }
-            if (next.frames >= horizon) break;
+            if (next.frames >= horizon || error + added >= bound) break;
         }
         error += added;
         next.arc = arc;
@@ -389,7 +392,11 @@ class path_searcher {
     /// and bounds the rest of the search tightly. `start` is the walk's starting state, or -1 at
     /// the root, where `from` holds them all.
     void descend(std::span<const walk_state> from, int start, double error, std::vector<int>& edges) {
-        std::vector<step> steps;
+        // Each depth keeps its buffers from one node to the next (a deque: deeper levels added
+        // do not move them).
+        if (levels_.size() <= edges.size()) levels_.resize(edges.size() + 1);
+        auto& [steps, order] = levels_[edges.size()];
+        steps.clear();
         for (std::size_t k = 0; k < from.size(); ++k) {
             for (const int e : out_[from[k].node]) {
                 if (!motions_[e].allowed) continue;
@@ -397,7 +404,7 @@ class path_searcher {
                 --budget_;
                 ++expansions_;
                 step s{start < 0 ? static_cast<int>(k) : start, e, error, false, {}};
-                s.state = advance(from[k], e, s.error, s.complete, horizon_);
+                s.state = advance(from[k], e, s.error, s.complete, horizon_, nullptr, nullptr, best_.error);
                 if (s.error < best_.error) steps.push_back(std::move(s));
             }
         }
@@ -405,7 +412,7 @@ class path_searcher {
         // once: a comparator that multiplies out the ratios can, with fused multiply-adds, find a
         // step less than itself, and the sort then runs off its range.
         const int frames = from.front().frames;
-        std::vector<std::pair<double, std::size_t>> order(steps.size());
+        order.resize(steps.size());
         for (std::size_t k = 0; k < steps.size(); ++k)
             order[k] = {(steps[k].error - error) / std::max(1, steps[k].state.frames - frames), k};
         std::sort(order.begin(), order.end());
@@ -428,6 +435,12 @@ class path_searcher {
     const arc_path& path_;
     const path_settings& settings_;
     std::vector<std::vector<int>> out_;
+    /// descend's ways out of a node, and the order to try them in, per depth.
+    struct level {
+        std::vector<step> steps;
+        std::vector<std::pair<double, std::size_t>> order;
+    };
+    std::deque<level> levels_;
     search_outcome best_;
     int horizon_ = 0;
     std::uint64_t budget_ = 0;
