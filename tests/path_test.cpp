@@ -256,6 +256,9 @@ TEST_CASE("steering bends a straight walk onto a curve, never faster than its ra
     for (const double t : first_second) CHECK(t >= 0);
     CHECK(*std::max_element(first_second.begin(), first_second.end()) ==
           Approx(settings.steering_rate * c.frame_time).epsilon(1e-12));
+    // Nor as the angle left closes, where the turn leaves the most rate for the angle's share.
+    for (const double t : off.walk.log.turns)
+        CHECK(std::abs(t) <= settings.steering_rate * c.frame_time * (1 + 1e-12));
     settings.start_facing.reset();
     // The log, written and read back, replays to the same frames; without its turns it does not.
     std::ostringstream text;
