@@ -423,7 +423,9 @@ TEST_CASE("a synthesized walk has no jumps", "[graph][synthesis][data]") {
                 if (n < walk.log.segments.size() && played < 30) {
                     // Only a node with no clip edge out may end a stay that short.
                     const int node = built.graph.edges[walk.log.segments[n - 1].edge].to;
-                    for (const int e : built.graph.out_edges()[node])
+                    const auto out_edges =
+                        built.graph.out_edges();  // the loop must not range over a temporary's part
+                    for (const int e : out_edges[node])
                         CHECK(built.graph.edges[e].kind != motion::edge_kind::clip);
                 }
             }

@@ -36,6 +36,12 @@ void store(weighted_points& out, int frame, std::span<const Eigen::Vector3d> val
     }
 }
 
+/// q with w >= 0: q and -q are the same rotation, and keeping every track on one side lets the
+/// kernel skip the chord to -q' for all but rotations near 180 degrees.
+Eigen::Quaterniond with_positive_w(const Eigen::Quaterniond& q) {
+    return q.w() < 0 ? Eigen::Quaterniond(-q.coeffs()) : q;
+}
+
 void store(track_matrix& w, track_matrix& x, track_matrix& y, track_matrix& z, Eigen::Index row, int frame,
            const Eigen::Quaterniond& q) {
     w(row, frame) = static_cast<float>(q.w());
@@ -122,12 +128,12 @@ frame_features make_features(const clip& original, const metric& m) {
             out.cloud_z(f, q) = (v.z() - shift.z()) / out.unit;
         }
         store(out.positions, f, p, shift, out.unit);
-        const Eigen::Quaterniond pelvis = world_rotations[out.pelvis].normalized();
+        const Eigen::Quaterniond pelvis = with_positive_w(world_rotations[out.pelvis].normalized());
         out.pelvis_rotation.col(f) << static_cast<float>(pelvis.w()), static_cast<float>(pelvis.x()),
             static_cast<float>(pelvis.y()), static_cast<float>(pelvis.z());
         for (Eigen::Index q = 0; q < joints; ++q)
             store(rotations.w, rotations.x, rotations.y, rotations.z, q, f,
-                  c.rotations_at(f)[rotations.joints[q]].normalized());
+                  with_positive_w(c.rotations_at(f)[rotations.joints[q]].normalized()));
         if (f >= 1) store_velocity(f - 1);
     }
     store_velocity(c.frames - 1);

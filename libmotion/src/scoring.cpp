@@ -1,3 +1,4 @@
+#include <array>
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>
 #include <motion/resample.hpp>
@@ -10,108 +11,163 @@
 namespace motion {
 namespace {
 
-// Columns are scored in blocks of a fixed width, so every temporary of the row kernels is a
-// fixed-size array on the stack that Eigen unrolls into whole vectors. A block may run past the
-// last column into the tracks' zero padding; those columns are computed and dropped. Narrow
-// blocks finish each row, so little is wasted on partial tiles and small grids.
-constexpr int wide_block = 64;
-constexpr int narrow_block = 16;
-static_assert(wide_block <= track_padding && narrow_block <= track_padding);
-template <int width>
-using block = Eigen::Array<float, width, 1>;
+// Columns are scored in blocks of one SIMD register's floats (16 with AVX-512), a few rows of A
+// at a time: each of B's values loaded serves every row of the group, and each row's alignment
+// and sum stay in registers for the whole loop over points. A block may run past the last column
+// into the tracks' zero padding; those columns are computed and dropped.
+constexpr int block_width = EIGEN_MAX_ALIGN_BYTES / static_cast<int>(sizeof(float));
+constexpr int group_rows = 4;
+constexpr int tile_width = 64;
+static_assert(tile_width % block_width == 0 && tile_width <= track_padding);
+using block = Eigen::Array<float, block_width, 1>;
 
-/// A tile core whose scored width, halo included, is a whole number of wide blocks: a halo of 1
-/// on a 64-frame core made every row a wide block and a narrow one for 2 columns.
+/// A tile core whose scored width, halo included, is a whole number of blocks: a halo of 1 on a
+/// 64-frame core would leave a block for 2 columns in every row, its alignment solved pair by pair.
 int fitting_tile_size(int halo) {
-    int width = wide_block;
-    while (width - 2 * halo < 2 * narrow_block) width += wide_block;
+    int width = tile_width;
+    while (width - 2 * halo < width / 2) width += tile_width;
     return width - 2 * halo;
 }
 
-/// Frames [begin, begin + width) of row `row` of a track matrix.
-template <int width>
-Eigen::Map<const block<width>> segment(const track_matrix& m, int row, int begin) {
-    return Eigen::Map<const block<width>>(m.data() + static_cast<std::ptrdiff_t>(row) * m.cols() + begin);
+/// Calls f(0), ..., f(count - 1), unrolled, so a group's per-row arrays can live in registers.
+template <int count, class F>
+inline void for_each_row(F&& f) {
+    if constexpr (count > 0) {
+        for_each_row<count - 1>(f);
+        f(count - 1);
+    }
 }
 
-/// asin for arguments in [0, 1], vectorized (the Cephes asinf polynomial, relative error ~1e-7).
-template <int width>
-block<width> asin_unit(const Eigen::Array<float, width, 1>& a) {
-    using array = block<width>;
-    const auto polynomial = [](const array& z, const array& x) {
-        return ((((4.2163199048e-2f * z + 2.4181311049e-2f) * z + 4.5470025998e-2f) * z + 7.4953002686e-2f) *
-                    z +
-                1.6666752422e-1f) *
-                   z * x +
-               x;
+/// Frames [begin, begin + block_width) of row `row` of a track matrix.
+inline Eigen::Map<const block> segment(const track_matrix& m, int row, int begin) {
+    return Eigen::Map<const block>(m.data() + static_cast<std::ptrdiff_t>(row) * m.cols() + begin);
+}
+
+/// Whether any lane of `a` is above `limit` (at most `limit`), by vector compares: Eigen's any()
+/// and maxCoeff() on a block go lane by lane, which cost a third of the kernel's time.
+template <bool above, class Scalar, int lanes>
+bool any_lane(const Eigen::Array<Scalar, lanes, 1>& a, Scalar limit) {
+    namespace simd = Eigen::internal;
+    using packet = typename simd::packet_traits<Scalar>::type;
+    constexpr int size = static_cast<int>(sizeof(packet) / sizeof(Scalar));
+    static_assert(lanes % size == 0, "a block is whole registers");
+    const packet bound = simd::pset1<packet>(limit);
+    const auto test = [&](int k) {
+        const packet x = simd::ploadu<packet>(a.data() + k);
+        return above ? simd::pcmp_lt(bound, x) : simd::pcmp_le(x, bound);
     };
-    const auto big = a > 0.5f;
+    packet any = test(0);
+    for (int k = size; k < lanes; k += size) any = simd::por(any, test(k));
+    return simd::predux_any(any);
+}
+template <class Scalar, int lanes>
+bool any_lane_above(const Eigen::Array<Scalar, lanes, 1>& a, Scalar limit) {
+    return any_lane<true>(a, limit);
+}
+template <class Scalar, int lanes>
+bool any_lane_at_most(const Eigen::Array<Scalar, lanes, 1>& a, Scalar limit) {
+    return any_lane<false>(a, limit);
+}
+
+/// The Cephes asinf polynomial: asin(x) = x (1 + z P(z)) with z = x^2, for x in [0, 0.5].
+inline block asin_polynomial(const block& z) {
+    return (((4.2163199048e-2f * z + 2.4181311049e-2f) * z + 4.5470025998e-2f) * z + 7.4953002686e-2f) * z +
+           1.6666752422e-1f;
+}
+
+/// asin for arguments in [0, 1], vectorized (relative error ~1e-7).
+inline block asin_unit(const block& a) {
+    const auto small_asin = [](const block& z, const block& x) -> block {
+        return asin_polynomial(z) * z * x + x;
+    };
     // Arguments above 0.5 (rotations over 120 degrees) are rare: skip their branch when none is.
-    if (!big.any()) return polynomial(a * a, a);
-    const array z = big.select(0.5f * (1.0f - a), a * a);
-    const array p = polynomial(z, big.select(z.sqrt(), a));
+    if (!any_lane_above(a, 0.5f)) return small_asin(a * a, a);
+    const auto big = a > 0.5f;
+    const block z = big.select(0.5f * (1.0f - a), a * a);
+    const block p = small_asin(z, big.select(z.sqrt(), a));
     return big.select(static_cast<float>(std::numbers::pi / 2) - 2.0f * p, p);
 }
 
-/// acc += weight * F(x) for differences x >= 0.
-template <int width>
-void add_measured(Eigen::Array<float, width, 1>& acc, float weight, const Eigen::Array<float, width, 1>& x,
-                  const measure& f) {
-    switch (f.kind) {
-        case measure_kind::square:
-            acc += weight * x.square();
-            break;
-        case measure_kind::abs:
-            acc += weight * x;
-            break;
-        case measure_kind::sigmoid:
-            acc += weight / (1.0f + (static_cast<float>(-f.s) * (x - static_cast<float>(f.c))).exp());
-            break;
-        case measure_kind::power:
-            acc += weight * (static_cast<float>(f.n) * x.log()).exp();
-            break;  // log 0 = -inf: 0
-    }
+/// acc += weight * F(x) for differences x >= 0; F's kind is fixed at compile time, so the loops
+/// over points carry no branch on it.
+template <measure_kind kind>
+inline void add_measured(block& acc, float weight, const block& x, const measure& f) {
+    if constexpr (kind == measure_kind::square)
+        acc += weight * x.square();
+    else if constexpr (kind == measure_kind::abs)
+        acc += weight * x;
+    else if constexpr (kind == measure_kind::sigmoid)
+        acc += weight / (1.0f + (static_cast<float>(-f.s) * (x - static_cast<float>(f.c))).exp());
+    else
+        acc += weight * (static_cast<float>(f.n) * x.log()).exp();  // log 0 = -inf: 0
 }
 
 /// acc += weight * F(sqrt(squared)), skipping the square root where F does not need it. Takes
 /// an expression, so a point's distance computation fuses into one loop, evaluated once here.
-template <int width, class X>
-void add_measured_squared(Eigen::Array<float, width, 1>& acc, float weight,
-                          const Eigen::ArrayBase<X>& squared_expression, const measure& f) {
-    const block<width> squared = squared_expression;
+template <measure_kind kind, class X>
+inline void add_measured_squared(block& acc, float weight, const Eigen::ArrayBase<X>& squared_expression,
+                                 const measure& f) {
+    const block squared = squared_expression;
+    if constexpr (kind == measure_kind::square)
+        acc += weight * squared;
+    else if constexpr (kind == measure_kind::power)
+        acc += weight * (static_cast<float>(0.5 * f.n) * squared.log()).exp();
+    else
+        add_measured<kind>(acc, weight, block(squared.sqrt()), f);
+}
+
+/// Calls body.template operator()<kind>() for F's kind: one instantiation of a term's loop per F.
+template <class Body>
+void with_measure_kind(const measure& f, Body&& body) {
     switch (f.kind) {
         case measure_kind::square:
-            acc += weight * squared;
-            break;
+            return body.template operator()<measure_kind::square>();
+        case measure_kind::abs:
+            return body.template operator()<measure_kind::abs>();
+        case measure_kind::sigmoid:
+            return body.template operator()<measure_kind::sigmoid>();
         case measure_kind::power:
-            acc += weight * (static_cast<float>(0.5 * f.n) * squared.log()).exp();
-            break;
-        default:
-            add_measured(acc, weight, block<width>(squared.sqrt()), f);
+            return body.template operator()<measure_kind::power>();
     }
 }
 
-/// The angle 2 acos(|q . q'|) between unit quaternions, computed as 4 asin(|q - q'| / 2) with q'
-/// on q's side (the nearer of q' and -q'): accurate for small angles, where the acos form loses
-/// half its digits in float.
-template <int width, class W, class X, class Y, class Z>
-block<width> rotation_angle(float aw, float ax, float ay, float az, const Eigen::ArrayBase<W>& bw,
-                            const Eigen::ArrayBase<X>& bx, const Eigen::ArrayBase<Y>& by,
-                            const Eigen::ArrayBase<Z>& bz) {
+/// The squared chord |q - q'|^2 between unit quaternions, with q' on q's side (the nearer of q'
+/// and -q'). The angle between them, 2 acos(|q . q'|), is 4 asin(chord / 2): accurate for small
+/// angles, where the acos form loses half its digits in float.
+template <class W, class X, class Y, class Z>
+inline block nearer_chord(float aw, float ax, float ay, float az, const Eigen::ArrayBase<W>& bw,
+                          const Eigen::ArrayBase<X>& bx, const Eigen::ArrayBase<Y>& by,
+                          const Eigen::ArrayBase<Z>& bz) {
     const auto chord_to = [&](float side) {
         return (aw - side * bw).square() + (ax - side * bx).square() + (ay - side * by).square() +
                (az - side * bz).square();
     };
-    const block<width> half_chord = (0.5f * chord_to(1.0f).min(chord_to(-1.0f)).sqrt()).min(1.0f);
-    return 4.0f * asin_unit(half_chord);
+    block chord = chord_to(1.0f);
+    // The squared chords to q' and -q' sum to 4, so -q' is the nearer only where q' is over 2
+    // away: rare once the features keep w >= 0 (local rotations past 180 degrees).
+    if (any_lane_above(chord, 1.5f)) chord = chord.min(block(chord_to(-1.0f)));
+    return chord;
 }
 
-/// Per-row alignment of B onto A for the tile's columns: cos, sin, translation, and the cos and
-/// sin of half the yaw (for turning B's pelvis rotation).
-template <int width>
+/// acc += weight * F(angle) for the angle 4 asin(sqrt(chord) / 2) of a squared chord. (For square F
+/// the angle's square is u (1 + u P(u))^2 with u = chord / 4, no square root: measured 10-15 %
+/// faster, but it changes the scores' last bits and with them the 68-clip graph.)
+template <measure_kind kind>
+inline void add_angle_measured(block& acc, float weight, const block& chord, const measure& f) {
+    const block half_chord = (0.5f * chord.sqrt()).min(1.0f);
+    add_measured<kind>(acc, weight, 4.0f * asin_unit(half_chord), f);
+}
+
+/// Alignment of B onto A for one row and a block of columns: cos, sin, translation, and the cos
+/// and sin of half the yaw (for turning B's pelvis rotation).
 struct row_alignment {
-    block<width> cos, sin, x0, z0, half_cos, half_sin;
+    block cos, sin, x0, z0, half_cos, half_sin;
 };
+
+template <int rows>
+using group_alignment = std::array<row_alignment, rows>;
+template <int rows>
+using group_sums = std::array<block, rows>;
 
 using prefix_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -125,55 +181,82 @@ class tile_kernel {
         const int cols = j1 - j0;
         out.resize(static_cast<std::size_t>(i1 - i0) * cols);
         cross_products(i0, i1, j0, j1);
-        for (int i = i0; i < i1; ++i) {
-            float* row = out.data() + static_cast<std::ptrdiff_t>(i - i0) * cols;  // column j0
-            // Wide blocks while many columns remain, then narrow ones, so little is computed past j1.
-            for (int b0 = j0; b0 < j1;)
-                b0 = j1 - b0 > 3 * narrow_block ? score_columns<wide_block>(i, b0, j1, row + (b0 - j0))
-                                                : score_columns<narrow_block>(i, b0, j1, row + (b0 - j0));
+        // Blocks outermost: a block of B's tracks stays in the first-level cache over all rows.
+        for (int b0 = j0; b0 < j1; b0 += block_width) {
+            const int b1 = std::min(j1, b0 + block_width);
+            for (int i = i0; i < i1; i += group_rows) {
+                float* first = out.data() + static_cast<std::ptrdiff_t>(i - i0) * cols + (b0 - j0);
+                switch (std::min(group_rows, i1 - i)) {
+                    case 4:
+                        score_group<4>(i, b0, b1, first, cols);
+                        break;
+                    case 3:
+                        score_group<3>(i, b0, b1, first, cols);
+                        break;
+                    case 2:
+                        score_group<2>(i, b0, b1, first, cols);
+                        break;
+                    default:
+                        score_group<1>(i, b0, b1, first, cols);
+                }
+            }
         }
     }
 
   private:
-    /// Scores frame i of A against the block of `width` columns from b0 (those before j1 kept)
-    /// into out[0 ..]. Returns where the next block starts.
-    template <int width>
-    int score_columns(int i, int b0, int j1, float* out) {
-        const int b1 = std::min(j1, b0 + width);
-        row_alignment<width> align;
-        align_row(align, i, b0, b1);
-        block<width> acc = block<width>::Zero();
-        add_point_distances<true>(align, acc, i, b0, a_.positions, b_.positions,
-                                  a_.scoring_metric.measure_of(term_kind::positions));
-        add_point_distances<false>(align, acc, i, b0, a_.velocities, b_.velocities,
-                                   a_.scoring_metric.measure_of(term_kind::velocities));
-        add_rotations(align, acc, i, b0);
-        std::copy(acc.data(), acc.data() + (b1 - b0), out);
-        return b1;
+    static_assert(group_rows == 4, "run's dispatch lists the group sizes");
+
+    /// Scores frames [i, i + rows) of A against columns [b0, b1) (one block from b0) into `out`,
+    /// whose rows are `stride` floats apart.
+    // Flattened: every call below inlined, so the group's alignments and sums stay in registers.
+    template <int rows>
+    [[gnu::flatten]] void score_group(int i, int b0, int b1, float* out, int stride) {
+        group_alignment<rows> align;
+        for_each_row<rows>([&](int r) { align_row(align[r], i + r, b0, b1); });
+        group_sums<rows> acc;
+        for_each_row<rows>([&](int r) { acc[r].setZero(); });
+        const metric& m = a_.scoring_metric;
+        with_measure_kind(m.measure_of(term_kind::positions), [&]<measure_kind kind>() {
+            add_point_distances<true, kind, rows>(align, acc, i, b0, a_.positions, b_.positions,
+                                                  m.measure_of(term_kind::positions));
+        });
+        with_measure_kind(m.measure_of(term_kind::velocities), [&]<measure_kind kind>() {
+            add_point_distances<false, kind, rows>(align, acc, i, b0, a_.velocities, b_.velocities,
+                                                   m.measure_of(term_kind::velocities));
+        });
+        with_measure_kind(m.measure_of(term_kind::angles), [&]<measure_kind kind>() {
+            add_rotations<kind, rows>(align, acc, i, b0, m.measure_of(term_kind::angles));
+        });
+        for_each_row<rows>(
+            [&](int r) { std::copy(acc[r].data(), acc[r].data() + (b1 - b0), out + r * stride); });
     }
 
     /// Per frame pair of the tile and its window halo: sum_k w (x x' + z z') and sum_k w (x z' - x' z),
-    /// as matrix products, then summed along diagonals so any window's sum is two look-ups. Row
-    /// and column 0 of the prefix matrices are zeros, so a sum from the halo's first frame needs
-    /// no special case.
+    /// as two matrix products over [x z] (in double: the window's sums cancel heavily, and float
+    /// products would make a pair's score depend on its tile's bounds), then summed along
+    /// diagonals so any window's sum is two look-ups. Row and column 0 of the prefix matrices are
+    /// zeros, so a sum from the halo's first frame needs no special case.
     void cross_products(int i0, int i1, int j0, int j1) {
         row0_ = std::max(0, i0 - h_);
         col0_ = std::max(0, j0 - h_);
         const int rows = std::min(a_.frames, i1 + h_) - row0_;
         const int cols = std::min(b_.frames, j1 + h_) - col0_;
-        const auto& w = a_.cloud_weights;
-        ax_.noalias() = a_.cloud_x.middleRows(row0_, rows) * w.asDiagonal();
-        az_.noalias() = a_.cloud_z.middleRows(row0_, rows) * w.asDiagonal();
-        const auto bx = b_.cloud_x.middleRows(col0_, cols);
-        const auto bz = b_.cloud_z.middleRows(col0_, cols);
+        const Eigen::Index points = a_.cloud_weights.size();
+        const auto w = a_.cloud_weights.asDiagonal();
+        a_dot_.resize(rows, 2 * points);
+        a_cross_.resize(rows, 2 * points);
+        b_dot_.resize(cols, 2 * points);
+        b_cross_.resize(cols, 2 * points);
+        a_dot_.leftCols(points).noalias() = a_.cloud_x.middleRows(row0_, rows) * w;
+        a_dot_.rightCols(points).noalias() = a_.cloud_z.middleRows(row0_, rows) * w;
+        a_cross_.leftCols(points) = a_dot_.leftCols(points);
+        a_cross_.rightCols(points) = -a_dot_.rightCols(points);
+        b_dot_ << b_.cloud_x.middleRows(col0_, cols), b_.cloud_z.middleRows(col0_, cols);
+        b_cross_ << b_.cloud_z.middleRows(col0_, cols), b_.cloud_x.middleRows(col0_, cols);
         dot_.setZero(rows + 1, cols + 1);
         cross_.setZero(rows + 1, cols + 1);
-        auto dot = dot_.bottomRightCorner(rows, cols);
-        auto cross = cross_.bottomRightCorner(rows, cols);
-        dot.noalias() = ax_ * bx.transpose();
-        dot.noalias() += az_ * bz.transpose();
-        cross.noalias() = ax_ * bz.transpose();
-        cross.noalias() -= az_ * bx.transpose();
+        dot_.bottomRightCorner(rows, cols).noalias() = a_dot_ * b_dot_.transpose();
+        cross_.bottomRightCorner(rows, cols).noalias() = a_cross_ * b_cross_.transpose();
         for (int r = 1; r <= rows; ++r)
             for (int c = 1; c <= cols; ++c) {
                 dot_(r, c) += dot_(r - 1, c - 1);
@@ -188,14 +271,13 @@ class tile_kernel {
     }
 
     /// Fills the alignment of columns [j0, j1); the rest of the block gets the identity.
-    template <int width>
-    void align_row(row_alignment<width>& align_, int i, int j0, int j1) const {
+    void align_row(row_alignment& align_, int i, int j0, int j1) const {
         const bool full_windows = i >= h_ && i + h_ < a_.frames && j0 >= h_ && j1 + h_ <= b_.frames;
-        if (full_windows && j1 - j0 == width) {
+        if (full_windows && j1 - j0 == block_width) {
             align_block(align_, i, j0);
             return;
         }
-        for (int c = j1 - j0; c < width; ++c) {
+        for (int c = j1 - j0; c < block_width; ++c) {
             align_.cos[c] = align_.half_cos[c] = 1;
             align_.sin[c] = align_.half_sin[c] = align_.x0[c] = align_.z0[c] = 0;
         }
@@ -225,9 +307,8 @@ class tile_kernel {
 
     /// align_row for a whole block whose windows all hold 2h + 1 frame pairs: the same closed form
     /// as solve_floor_fit, vectorized over the block's columns (in double, for the cancellation).
-    template <int width>
-    void align_block(row_alignment<width>& align_, int i, int j0) const {
-        using wide = Eigen::Array<double, width, 1>;
+    void align_block(row_alignment& align_, int i, int j0) const {
+        using wide = Eigen::Array<double, block_width, 1>;
         using wide_map = Eigen::Map<const wide>;
         const double w = (2 * h_ + 1) * a_.cloud_weights.sum();
         const double x = a_.prefix_wx[i + h_ + 1] - a_.prefix_wx[i - h_];
@@ -241,71 +322,95 @@ class tile_kernel {
         const wide numerator = diagonal(cross_) - (x * zb - xb * z) / w;
         const wide denominator = diagonal(dot_) - (x * xb + z * zb) / w;
         const wide radius = (numerator.square() + denominator.square()).sqrt();
-        const auto turned = radius > 0.0;
-        const wide cos = turned.select(denominator / radius, 1.0);
-        const wide sin = turned.select(numerator / radius, 0.0);
+        // Eigen's select() goes lane by lane, so the rare lanes it was for are mended after the
+        // vector formulas instead: no angle (identical or empty clouds) and half a turn exactly.
+        wide cos = denominator / radius, sin = numerator / radius;
+        if (any_lane_at_most(radius, 0.0))
+            for (int k = 0; k < block_width; ++k)
+                if (!(radius[k] > 0)) cos[k] = 1, sin[k] = 0;
         const wide half_cos = (0.5 * (1 + cos)).max(0.0).sqrt();
+        wide half_sin = sin / (2 * half_cos);
+        if (any_lane_at_most(half_cos, 1e-6))
+            for (int k = 0; k < block_width; ++k)
+                if (!(half_cos[k] > 1e-6)) half_sin[k] = 1;
         align_.cos = cos.template cast<float>();
         align_.sin = sin.template cast<float>();
         align_.x0 = ((x - xb * cos - zb * sin) / w).template cast<float>();
         align_.z0 = ((z + xb * sin - zb * cos) / w).template cast<float>();
         align_.half_cos = half_cos.template cast<float>();
-        align_.half_sin = (half_cos > 1e-6).select(sin / (2 * half_cos), 1.0).template cast<float>();
+        align_.half_sin = half_sin.template cast<float>();
     }
 
-    /// Positions (moved by the whole alignment) or velocities (turned only) of A's frame i
-    /// against the block of B's frames from j0: acc += w F(|p_A - T p_B|) per point.
-    template <bool moved, int width>
-    void add_point_distances(const row_alignment<width>& align_, block<width>& acc, int i, int j0,
+    /// Positions (moved by the whole alignment) or velocities (turned only) of A's frames
+    /// [i, i + rows) against the block of B's frames from j0: acc += w F(|p_A - T p_B|) per point.
+    template <bool moved, measure_kind kind, int rows>
+    void add_point_distances(const group_alignment<rows>& align, group_sums<rows>& acc, int i, int j0,
                              const weighted_points& pa, const weighted_points& pb, const measure& f) const {
+        // Raw pointers, stepped a track per point: Eigen's accessors made the compiler reload
+        // each matrix's data pointer and stride for every value.
+        const std::ptrdiff_t step_a = pa.x.cols(), step_b = pb.x.cols();
+        const float *ax = pa.x.data() + i, *ay = pa.y.data() + i, *az = pa.z.data() + i;
+        const float *bx = pb.x.data() + j0, *by = pb.y.data() + j0, *bz = pb.z.data() + j0;
+        const float* weight = pa.weights.data();
         for (std::size_t p = 0; p < pa.points.size(); ++p) {
-            const int k = static_cast<int>(p);
-            const auto bx = segment<width>(pb.x, k, j0), by = segment<width>(pb.y, k, j0),
-                       bz = segment<width>(pb.z, k, j0);
-            const auto turned_x = align_.cos * bx + align_.sin * bz;
-            const auto turned_z = align_.cos * bz - align_.sin * bx;
-            const auto squared = [&](const auto& dx, const auto& dz) {
-                return dx.square() + (pa.y(k, i) - by).square() + dz.square();
-            };
-            if constexpr (moved)
-                add_measured_squared(
-                    acc, pa.weights[p],
-                    squared(pa.x(k, i) - (turned_x + align_.x0), pa.z(k, i) - (turned_z + align_.z0)), f);
-            else
-                add_measured_squared(acc, pa.weights[p],
-                                     squared(pa.x(k, i) - turned_x, pa.z(k, i) - turned_z), f);
+            const block x = block::Map(bx), y = block::Map(by), z = block::Map(bz);
+            for_each_row<rows>([&](int r) {
+                const row_alignment& al = align[r];
+                const auto turned_x = al.cos * x + al.sin * z;
+                const auto turned_z = al.cos * z - al.sin * x;
+                const auto squared = [&](const auto& dx, const auto& dz) {
+                    return dx.square() + (ay[r] - y).square() + dz.square();
+                };
+                if constexpr (moved)
+                    add_measured_squared<kind>(
+                        acc[r], *weight, squared(ax[r] - (turned_x + al.x0), az[r] - (turned_z + al.z0)), f);
+                else
+                    add_measured_squared<kind>(acc[r], *weight, squared(ax[r] - turned_x, az[r] - turned_z),
+                                               f);
+            });
+            ax += step_a, ay += step_a, az += step_a;
+            bx += step_b, by += step_b, bz += step_b;
+            ++weight;
         }
     }
 
-    template <int width>
-    void add_rotations(const row_alignment<width>& align_, block<width>& acc, int i, int j0) const {
-        using array = block<width>;
-        const measure& f = a_.scoring_metric.measure_of(term_kind::angles);
+    template <measure_kind kind, int rows>
+    void add_rotations(const group_alignment<rows>& align, group_sums<rows>& acc, int i, int j0,
+                       const measure& f) const {
         if (a_.pelvis_weight > 0) {
             // B's pelvis turned by the yaw: q_y(theta) * q_B, with q_y = (cos theta/2, 0, sin theta/2, 0).
             const auto& qa = a_.pelvis_rotation;
-            const auto bw = segment<width>(b_.pelvis_rotation, 0, j0),
-                       bx = segment<width>(b_.pelvis_rotation, 1, j0);
-            const auto by = segment<width>(b_.pelvis_rotation, 2, j0),
-                       bz = segment<width>(b_.pelvis_rotation, 3, j0);
-            const array& ch = align_.half_cos;
-            const array& sh = align_.half_sin;
-            const array turned_w = ch * bw - sh * by, turned_x = ch * bx + sh * bz;
-            const array turned_y = ch * by + sh * bw, turned_z = ch * bz - sh * bx;
-            add_measured(acc, a_.pelvis_weight,
-                         rotation_angle<width>(qa(0, i), qa(1, i), qa(2, i), qa(3, i), turned_w, turned_x,
-                                               turned_y, turned_z),
-                         f);
+            const block bw = segment(b_.pelvis_rotation, 0, j0), bx = segment(b_.pelvis_rotation, 1, j0);
+            const block by = segment(b_.pelvis_rotation, 2, j0), bz = segment(b_.pelvis_rotation, 3, j0);
+            for_each_row<rows>([&](int r) {
+                const block& ch = align[r].half_cos;
+                const block& sh = align[r].half_sin;
+                const block turned_w = ch * bw - sh * by, turned_x = ch * bx + sh * bz;
+                const block turned_y = ch * by + sh * bw, turned_z = ch * bz - sh * bx;
+                const int row = i + r;
+                add_angle_measured<kind>(acc[r], a_.pelvis_weight,
+                                         nearer_chord(qa(0, row), qa(1, row), qa(2, row), qa(3, row),
+                                                      turned_w, turned_x, turned_y, turned_z),
+                                         f);
+            });
         }
         const weighted_rotations& ra = a_.local_rotations;
         const weighted_rotations& rb = b_.local_rotations;
+        const std::ptrdiff_t step_a = ra.w.cols(), step_b = rb.w.cols();
+        const float *aw = ra.w.data() + i, *ax = ra.x.data() + i, *ay = ra.y.data() + i,
+                    *az = ra.z.data() + i;
+        const float *bw = rb.w.data() + j0, *bx = rb.x.data() + j0, *by = rb.y.data() + j0,
+                    *bz = rb.z.data() + j0;
+        const float* weight = ra.weights.data();
         for (std::size_t p = 0; p < ra.joints.size(); ++p) {
-            const int k = static_cast<int>(p);
-            add_measured(acc, ra.weights[p],
-                         rotation_angle<width>(ra.w(k, i), ra.x(k, i), ra.y(k, i), ra.z(k, i),
-                                               segment<width>(rb.w, k, j0), segment<width>(rb.x, k, j0),
-                                               segment<width>(rb.y, k, j0), segment<width>(rb.z, k, j0)),
-                         f);
+            const block w = block::Map(bw), x = block::Map(bx), y = block::Map(by), z = block::Map(bz);
+            for_each_row<rows>([&](int r) {
+                add_angle_measured<kind>(acc[r], *weight,
+                                         nearer_chord(aw[r], ax[r], ay[r], az[r], w, x, y, z), f);
+            });
+            aw += step_a, ax += step_a, ay += step_a, az += step_a;
+            bw += step_b, bx += step_b, by += step_b, bz += step_b;
+            ++weight;
         }
     }
 
@@ -313,7 +418,7 @@ class tile_kernel {
     const frame_features& b_;
     const int h_;
     int row0_ = 0, col0_ = 0;
-    Eigen::MatrixXd ax_, az_;  // A's weighted cloud over the tile's rows
+    Eigen::MatrixXd a_dot_, a_cross_, b_dot_, b_cross_;  // the factors of cross_products
     prefix_matrix dot_, cross_;
 };
 
