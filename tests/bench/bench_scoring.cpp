@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -60,6 +61,54 @@ double reference_rate(const reference::prepared_clip& a, const reference::prepar
     return best;
 }
 
+/// Single-precision FLOP/s of one core doing nothing but independent fused multiply-adds on
+/// whole registers (12 chains, enough to hide the latency): the peak the kernel is measured against.
+double fma_peak() {
+    constexpr int lanes = EIGEN_MAX_ALIGN_BYTES / sizeof(float);
+    using vector [[gnu::vector_size(EIGEN_MAX_ALIGN_BYTES)]] = float;  // GCC's, so all 12 stay in registers
+    constexpr int chains = 12;
+    constexpr long steps = 20'000'000;
+    double best = 0;
+    for (int repeat = 0; repeat < 5; ++repeat) {
+        vector x[chains];
+        for (int k = 0; k < chains; ++k)
+            for (int l = 0; l < lanes; ++l) x[k][l] = 1.0f + 1e-3f * static_cast<float>(k);
+        // Read at run time, so the compiler keeps them in registers instead of folding constants
+        // into memory operands (which measured half the peak).
+        volatile float factor_value = 0.999999f, term_value = 1e-7f;
+        const vector factor = vector{} + factor_value, term = vector{} + term_value;
+        const auto start = std::chrono::steady_clock::now();
+        for (long n = 0; n < steps; ++n)
+#pragma GCC unroll 12
+            for (int k = 0; k < chains; ++k) x[k] = x[k] * factor + term;
+        const double seconds = seconds_since(start);
+        float sum = 0;
+        for (int k = 0; k < chains; ++k)
+            for (int l = 0; l < lanes; ++l) sum += x[k][l];
+        if (sum == 0) std::puts("");  // keeps the loop
+        best = std::max(best, static_cast<double>(steps) * chains * lanes * 2 / seconds);
+    }
+    return best;
+}
+
+/// Floating-point operations per frame pair as the kernel's formulas are written
+/// (libmotion/src/scoring.cpp): an add, multiply, compare, min, square root or divide counts 1, a
+/// fused multiply-add 2. Per point: positions 18 (turn 6, move and subtract 5, squared length 5,
+/// weighted sum 2), velocities 16; per joint 32 (chord 11, square root and clamp 3, asin 13, the
+/// rest 5), the pelvis 12 more for its turn; the alignment 30 per pair. F's own work per value:
+/// none for square and abs, an exp and a divide for sigmoid (~25), a log and an exp for power
+/// (~45); all but square take a square root of each point's squared distance.
+double flops_per_pair(const motion::frame_features& f, motion::measure_kind kind) {
+    using motion::measure_kind;
+    const double f_work = kind == measure_kind::sigmoid ? 25 : kind == measure_kind::power ? 45 : 0;
+    const double root = kind == measure_kind::square ? 0 : 1;
+    const auto count = [](const auto& v) { return static_cast<double>(v.size()); };
+    const bool pelvis = f.pelvis_weight > 0;
+    return (18 + root + f_work) * count(f.positions.points) +
+           (16 + root + f_work) * count(f.velocities.points) +
+           (32 + f_work) * (count(f.local_rotations.joints) + (pelvis ? 1 : 0)) + (pelvis ? 12 : 0) + 30;
+}
+
 motion::clip repeated(const motion::clip& c, int times) {
     motion::clip out = c;
     out.frames = c.frames * times;
@@ -77,10 +126,13 @@ int main(int argc, char** argv) {
     const auto a = motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_normal_001.bvh");
     const auto b = motion::load_bvh(data + "/walk_styles/bandai_namco_2/dataset-2_walk_active_001.bvh");
     const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    const double peak = fma_peak();
     std::printf("all three terms on all points; %d cores; A = %s, B = %s\n", cores, a.name.c_str(),
                 b.name.c_str());
-    std::printf("%-8s %-7s %7s %9s %12s %12s %12s %8s %8s\n", "measure", "pair", "frames", "pairs",
-                "1 thread/s", "all cores/s", "reference/s", "x ref 1", "x ref all");
+    std::printf("one core's FMA peak, measured: %.1f GFLOP/s single precision\n", peak / 1e9);
+    std::printf("%-8s %-7s %7s %9s %12s %12s %12s %8s %8s %8s %9s %7s\n", "measure", "pair", "frames",
+                "pairs", "1 thread/s", "all cores/s", "reference/s", "x ref 1", "x ref all", "x 1 core",
+                "GFLOP/s 1", "% peak");
     const std::vector<std::pair<const char*, motion::measure>> measures{
         {"square", {motion::measure_kind::square}},
         {"abs", {motion::measure_kind::abs}},
@@ -102,9 +154,10 @@ int main(int argc, char** argv) {
             const double one = fast_rate(fa, fb, 1, checksum);
             const double all = fast_rate(fa, fb, cores, checksum);
             const double ref = reference_rate(ra, rb, m);
-            std::printf("%-8s %-7s %3dx%-3d %9lld %12.3g %12.3g %12.3g %8.1f %8.1f\n", name, which, fa.frames,
-                        fb.frames, static_cast<long long>(fa.frames) * fb.frames, one, all, ref, one / ref,
-                        all / ref);
+            const double flops = one * flops_per_pair(fa, f.kind);
+            std::printf("%-8s %-7s %3dx%-3d %9lld %12.3g %12.3g %12.3g %8.1f %8.1f %8.2f %9.1f %6.1f%%\n",
+                        name, which, fa.frames, fb.frames, static_cast<long long>(fa.frames) * fb.frames, one,
+                        all, ref, one / ref, all / ref, all / one, flops / 1e9, 100 * flops / peak);
         }
     }
 
