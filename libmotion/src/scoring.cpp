@@ -253,15 +253,18 @@ class tile_kernel {
         a_cross_.rightCols(points) = -a_dot_.rightCols(points);
         b_dot_ << b_.cloud_x.middleRows(col0_, cols), b_.cloud_z.middleRows(col0_, cols);
         b_cross_ << b_.cloud_z.middleRows(col0_, cols), b_.cloud_x.middleRows(col0_, cols);
-        dot_.setZero(rows + 1, cols + 1);
-        cross_.setZero(rows + 1, cols + 1);
+        for (prefix_matrix* prefix : {&dot_, &cross_}) {
+            prefix->resize(rows + 1, cols + 1);
+            prefix->row(0).setZero();
+            prefix->col(0).setZero();
+        }
         dot_.bottomRightCorner(rows, cols).noalias() = a_dot_ * b_dot_.transpose();
         cross_.bottomRightCorner(rows, cols).noalias() = a_cross_ * b_cross_.transpose();
-        for (int r = 1; r <= rows; ++r)
-            for (int c = 1; c <= cols; ++c) {
-                dot_(r, c) += dot_(r - 1, c - 1);
-                cross_(r, c) += cross_(r - 1, c - 1);
-            }
+        // Row by row, each row adding the one above shifted by a column: whole vectors.
+        for (int r = 1; r <= rows; ++r) {
+            dot_.row(r).tail(cols) += dot_.row(r - 1).head(cols);
+            cross_.row(r).tail(cols) += cross_.row(r - 1).head(cols);
+        }
     }
 
     /// The window sum along the diagonal through (i, j) for offsets lo..hi.
