@@ -207,8 +207,8 @@ class tile_kernel {
     static_assert(group_rows == 4, "run's dispatch lists the group sizes");
 
     /// Scores frames [i, i + rows) of A against columns [b0, b1) (one block from b0) into `out`,
-    /// whose rows are `stride` floats apart.
-    // Flattened: every call below inlined, so the group's alignments and sums stay in registers.
+    /// whose rows are `stride` floats apart. Flattened: every call inlined, so the group's
+    /// alignments and sums stay in registers.
     template <int rows>
     [[gnu::flatten]] void score_group(int i, int b0, int b1, float* out, int stride) {
         group_alignment<rows> align;
