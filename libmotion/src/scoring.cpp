@@ -8,6 +8,14 @@
 
 #include "floor_fit.hpp"
 
+// Flattening inlines every call into the group kernel. Under AddressSanitizer, where speed does not
+// matter, GCC took over ten minutes to instrument the flattened function.
+#ifdef __SANITIZE_ADDRESS__
+#define MOTION_FLATTEN
+#else
+#define MOTION_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace motion {
 namespace {
 
@@ -210,7 +218,7 @@ class tile_kernel {
     /// whose rows are `stride` floats apart. Flattened: every call inlined, so the group's
     /// alignments and sums stay in registers.
     template <int rows>
-    [[gnu::flatten]] void score_group(int i, int b0, int b1, float* out, int stride) {
+    MOTION_FLATTEN void score_group(int i, int b0, int b1, float* out, int stride) {
         group_alignment<rows> align;
         for_each_row<rows>([&](int r) { align_row(align[r], i + r, b0, b1); });
         group_sums<rows> acc;
