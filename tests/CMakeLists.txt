@@ -46,6 +46,10 @@ endforeach()
 
 add_subdirectory(cli)
 
+# The kernel against the numpy formulation of the metric (tests/bench/numpy_metric.py).
+add_test(NAME numpy_formulation_agrees
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/numpy_agrees.py $<TARGET_FILE:graphbuild> ${MOTION_DATA_DIR})
+
 # A separate CMake project that finds the installed package and links motion::motion.
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
