@@ -25,23 +25,26 @@ std::string clip_name(const std::string& name_or_file) {
     return path.extension() == ".bvh" ? path.stem().string() : name_or_file;
 }
 
-/// Features of the experiment's clips, in its order, from BVH files named like them.
-std::vector<motion::frame_features> experiment_features(const motion::experiment& e,
-                                                        const std::vector<std::string>& files,
-                                                        const motion::metric& m, const std::string& source) {
+/// The experiment's clips, in its order, from BVH files named like them.
+std::vector<motion::clip> experiment_clips(const motion::experiment& e, const std::vector<std::string>& files,
+                                           const std::string& source) {
     std::map<std::string, std::string> by_name;
     for (const auto& file : files)
         if (const auto [at, fresh] = by_name.emplace(clip_name(file), file); !fresh)
             throw motion::input_error(file, "has the base name of " + at->second +
                                                 "; clips are known by their base names, so rename one");
-    std::vector<motion::frame_features> features;
+    std::vector<motion::clip> clips;
     for (const auto& name : e.clips) {
         const auto found = by_name.find(name);
         if (found == by_name.end())
             throw motion::input_error(source, "clip '" + name + "' is not among the --clips files");
-        features.push_back(motion::make_features(motion::load_bvh(found->second), m));
+        clips.push_back(motion::load_bvh(found->second));
     }
-    return features;
+    return clips;
+}
+
+json optional_number(double x) {
+    return std::isfinite(x) ? json(x) : json(nullptr);
 }
 
 json report_json(const motion::fit_result& r) {
@@ -53,13 +56,17 @@ json report_json(const motion::fit_result& r) {
             weights[std::string(motion::term_name(static_cast<motion::term_kind>(t)))] = std::move(term);
     }
     return {{"measure", motion::measure_name(r.kind)},
+            {"objective", r.objective == motion::fit_objective::votes ? "votes" : "table"},
             {"metric", json::parse(motion::metric_to_json(r.fitted))["measure"]},
             {"loss", r.loss},
             {"scale", r.scale},
             {"pearson", r.pearson},
             {"spearman", r.spearman},
-            {"cv_loss", std::isfinite(r.cv_loss) ? json(r.cv_loss) : json(nullptr)},
-            {"cv_spearman", std::isfinite(r.cv_spearman) ? json(r.cv_spearman) : json(nullptr)},
+            {"tau", optional_number(r.tau)},
+            {"log_likelihood", optional_number(r.log_likelihood)},
+            {"cv_log_likelihood", optional_number(r.cv_log_likelihood)},
+            {"cv_loss", optional_number(r.cv_loss)},
+            {"cv_spearman", optional_number(r.cv_spearman)},
             {"starts", r.starts},
             {"weights", std::move(weights)},
             {"near_zero", r.near_zero}};
@@ -143,8 +150,10 @@ void add_simulate_command(CLI::App& app) {
         inputs.insert(inputs.end(), opts->clips.begin(), opts->clips.end());
         motion::refuse_clobbering(inputs, {opts->out});
         const motion::experiment plan = motion::load_experiment(opts->plan, true);
-        const auto features =
-            experiment_features(plan, opts->clips, motion::load_metric(opts->metric), opts->plan);
+        const motion::metric hidden = motion::load_metric(opts->metric);
+        std::vector<motion::frame_features> features;
+        for (const auto& c : experiment_clips(plan, opts->clips, opts->plan))
+            features.push_back(motion::make_features(c, hidden));
         const auto votes =
             motion::simulate_votes(plan, motion::clip_distance_table(features), opts->noise, opts->seed);
         motion::write_file_atomically(opts->out,
@@ -156,7 +165,8 @@ void add_fit_command(CLI::App& app) {
     struct options {
         std::vector<std::string> clips;
         std::string votes, measure = "all", terms = "angles,positions,velocities", metric, out, report;
-        int starts = 1000, threads = 0, folds = 5;
+        std::string objective = "votes";
+        int starts = 1000, threads = 0, folds = 5, rounds = 3;
         std::uint64_t seed = 1;
     };
     auto opts = std::make_shared<options>();
@@ -169,9 +179,17 @@ void add_fit_command(CLI::App& app) {
                     "Terms to fit, comma-separated (default angles,positions,velocities)");
     cmd->add_option("--metric", opts->metric,
                     "Starting metric: rate, window, length unit, curves (default built-in)");
+    cmd->add_option("--objective", opts->objective,
+                    "votes (the choices themselves, by a choice model) or table (1 - chosen / shown, "
+                    "in least squares; default votes)")
+        ->check(CLI::IsMember({"votes", "table"}));
+    cmd->add_option("--rounds", opts->rounds,
+                    "Fits per measure, each with the blending curves of the one before (default 3)")
+        ->check(CLI::Range(1, 20));
     cmd->add_option("--starts", opts->starts, "Random starts per measure (default 1000)")
         ->check(CLI::Range(1, 1'000'000));
-    cmd->add_option("--folds", opts->folds, "Folds of the cross-validated loss (default 5; 0: none)")
+    cmd->add_option("--folds", opts->folds,
+                    "Folds of the trials for the held-out measures (default 5; 0: none)")
         ->check(CLI::Range(0, 100));
     cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
@@ -204,26 +222,42 @@ void add_fit_command(CLI::App& app) {
         fit.seed = opts->seed;
         fit.threads = opts->threads;
         fit.folds = opts->folds;
+        fit.objective =
+            opts->objective == "votes" ? motion::fit_objective::votes : motion::fit_objective::table;
         const motion::experiment votes = motion::load_experiment(opts->votes);
-        const auto table = motion::make_distance_table(votes);
-        const auto features =
-            experiment_features(votes, opts->clips, metric_from_option(opts->metric), opts->votes);
-        const auto samples = motion::sample_for_fit(features, table, opts->threads);
+        const auto clips = experiment_clips(votes, opts->clips, opts->votes);
+        const motion::metric base = metric_from_option(opts->metric);
         const std::vector<motion::measure_kind> measures =
             opts->measure == "all"
                 ? std::vector(motion::all_measure_kinds.begin(), motion::all_measure_kinds.end())
                 : std::vector{*motion::measure_kind_named(opts->measure)};
-        json report{{"votes", opts->votes}, {"pairs", samples.pairs.size()}, {"fits", json::array()}};
+        const auto table = motion::make_distance_table(votes);
+        int pairs = 0;
+        for (int a = 0; a < table.distance.rows(); ++a)
+            for (int b = a + 1; b < table.distance.cols(); ++b) pairs += std::isfinite(table.distance(a, b));
+        json report{{"votes", opts->votes},
+                    {"pairs", pairs},
+                    {"trials", votes.trials.size()},
+                    {"fits", json::array()}};
         std::optional<motion::fit_result> best;
         for (const motion::measure_kind kind : measures) {
             fit.kind = kind;
-            const auto r = motion::fit_metric(samples, fit);
+            const auto rounds = motion::fit_metric_in_rounds(clips, votes, base, fit, opts->rounds);
+            const auto& r = rounds.back();
             std::cerr << motion::measure_name(kind) << ": loss " << r.loss << ", Spearman " << r.spearman
-                      << ", cross-validated loss " << r.cv_loss << " (Spearman " << r.cv_spearman << ")\n";
-            report["fits"].push_back(report_json(r));
-            // The best is judged on held-out pairs when there are folds, else on the fit itself.
+                      << ", held-out log-likelihood per trial " << r.cv_log_likelihood << " (Spearman "
+                      << r.cv_spearman << ")\n";
+            json fit_report = report_json(r);
+            fit_report["rounds"] = json::array();
+            for (const auto& round : rounds)
+                fit_report["rounds"].push_back(
+                    {{"loss", round.loss},
+                     {"spearman", round.spearman},
+                     {"cv_log_likelihood", optional_number(round.cv_log_likelihood)}});
+            report["fits"].push_back(std::move(fit_report));
+            // The best is judged on held-out trials when there are folds, else on the fit itself.
             const auto judged = [&](const motion::fit_result& x) {
-                return opts->folds >= 2 ? x.cv_loss : x.loss;
+                return opts->folds >= 2 ? -x.cv_log_likelihood : x.loss;
             };
             if (!best || judged(r) < judged(*best)) best = r;
         }

@@ -122,8 +122,9 @@ TEST_CASE("correlations", "[fitting]") {
     CHECK(motion::spearman_correlation({1, 2, 3, 4}, {4, 3, 2, 1}) == Approx(-1));
 }
 
-TEST_CASE("fitted to a simulated participant, the metric ranks held-out pairs as the hidden one does",
-          "[fitting][data]") {
+TEST_CASE(
+    "fitted to the table of a simulated participant, the metric ranks held-out pairs as the hidden one does",
+    "[fitting][data]") {
     motion::metric hidden = motion::default_metric();
     hidden.measure.kind = motion::measure_kind::abs;
     hidden.velocities.coefficient = 0;
@@ -148,6 +149,7 @@ TEST_CASE("fitted to a simulated participant, the metric ranks held-out pairs as
     const auto base = motion::default_metric();
     const auto samples = motion::sample_for_fit(walks(base), table);
     motion::fit_options options;
+    options.objective = motion::fit_objective::table;
     options.kind = motion::measure_kind::abs;
     options.terms = {true, true, false};  // the terms the participant's metric has
     options.starts = 20;
@@ -174,14 +176,73 @@ TEST_CASE("fitted to random votes, the cross-validated fit is no better than cha
         const int second = (first + 1 + static_cast<int>(random() % 3)) % 4;
         t.chosen = {t.shown[first], t.shown[second]};
     }
-    const auto samples = motion::sample_for_fit(clips, motion::make_distance_table(votes));
+    auto samples = motion::sample_for_fit(clips, motion::make_distance_table(votes));
+    motion::attach_trials(samples, votes);
+    REQUIRE(samples.trials.size() == votes.trials.size());
     motion::fit_options options;
     options.kind = motion::measure_kind::abs;
     options.starts = 20;
-    const auto fit = motion::fit_metric(samples, options);
-    INFO("cross-validated loss " << fit.cv_loss << ", Spearman " << fit.cv_spearman);
-    CHECK(fit.cv_loss > 0.9);  // no better than predicting the mean
-    CHECK(std::abs(fit.cv_spearman) < 0.3);
+    for (const auto objective : {motion::fit_objective::votes, motion::fit_objective::table}) {
+        options.objective = objective;
+        const auto fit = motion::fit_metric(samples, options);
+        INFO("objective " << static_cast<int>(objective) << ": held-out log-likelihood "
+                          << fit.cv_log_likelihood << ", loss " << fit.cv_loss << ", Spearman "
+                          << fit.cv_spearman);
+        CHECK(fit.cv_loss > 0.9);  // no better than predicting the mean
+        CHECK(std::abs(fit.cv_spearman) < 0.3);
+        // Picking one of six pairs at random has log-likelihood -log 6 per trial.
+        CHECK(fit.cv_log_likelihood < -std::log(6.0) + 0.01);
+        CHECK(fit.log_likelihood >= -std::log(6.0) - 1e-9);  // tau can always fall back to chance
+    }
+}
+
+TEST_CASE(
+    "fitted to the votes of a simulated participant, the metric ranks pairs as the hidden one does, "
+    "better than the votes' own table",
+    "[fitting][data]") {
+    // The participant of docs/fitting.md (examples/hidden_participant_metric.json).
+    motion::metric hidden = motion::default_metric();
+    hidden.measure = {.kind = motion::measure_kind::sigmoid, .s = 8, .c = 0.3};
+    hidden.velocities.coefficient = 0;
+    hidden.angles.default_weight = 0.2;
+    hidden.angles.weights = {{"UpperArm_L", 3}, {"UpperArm_R", 3}, {"Spine", 2}, {"Chest", 2}};
+    hidden.positions.default_weight = 0.5;
+    hidden.positions.weights = {{"Hand_L", 4}, {"Hand_R", 4}, {"Head", 2}};
+    std::vector<std::string> names;
+    const auto hidden_table = motion::clip_distance_table(walks(hidden, &names));
+    std::vector<double> truth;
+    for (int a = 0; a < 21; ++a)
+        for (int b = a + 1; b < 21; ++b) truth.push_back(hidden_table(a, b));
+    const auto [low, high] = std::minmax_element(truth.begin(), truth.end());
+    const double spread = *high - *low;
+    const auto votes =
+        motion::simulate_votes(motion::design_trials(names, 1500, 11), hidden_table, 0.1 * spread, 12);
+    const auto table = motion::make_distance_table(votes);
+    std::vector<motion::clip> clips;
+    for (const auto& path : test_data::all_bvh_files())
+        if (path.parent_path().filename() == "bandai_namco_2") clips.push_back(motion::load_bvh(path));
+    motion::fit_options options;
+    options.kind = motion::measure_kind::sigmoid;
+    options.starts = 20;
+    options.folds = 0;
+    // The default three rounds, each with the curves of the one before.
+    const auto rounds = motion::fit_metric_in_rounds(clips, votes, motion::default_metric(), options, 3);
+    REQUIRE(rounds.size() == 3);
+    const auto& fit = rounds.back();
+    const auto fitted_table = motion::clip_distance_table(walks(fit.fitted));
+    std::vector<double> fitted, raw;
+    for (int a = 0; a < 21; ++a)
+        for (int b = a + 1; b < 21; ++b) {
+            fitted.push_back(fitted_table(a, b));
+            raw.push_back(table.distance(a, b));
+        }
+    const double fitted_rank = motion::spearman_correlation(fitted, truth);
+    const double raw_rank = motion::spearman_correlation(raw, truth);
+    INFO("Spearman with the hidden distances: fitted " << fitted_rank << ", the votes' table " << raw_rank
+                                                       << "; tau " << fit.tau);
+    CHECK(fitted_rank >= raw_rank);
+    CHECK(fitted_rank >= 0.9);
+    CHECK(fit.log_likelihood == Approx(-fit.loss).margin(1e-3));  // the choice model's own fit
 }
 
 TEST_CASE("a fit is the same for a seed whatever the thread count", "[fitting][data]") {
@@ -189,7 +250,8 @@ TEST_CASE("a fit is the same for a seed whatever the thread count", "[fitting][d
     const auto clips = walks(motion::default_metric(), &names);
     const auto votes = motion::simulate_votes(motion::design_trials(names, 400, 8),
                                               motion::clip_distance_table(clips), 0.1, 9);
-    const auto samples = motion::sample_for_fit(clips, motion::make_distance_table(votes));
+    auto samples = motion::sample_for_fit(clips, motion::make_distance_table(votes));
+    motion::attach_trials(samples, votes);
     motion::fit_options options;
     options.kind = motion::measure_kind::sigmoid;
     options.starts = 12;
@@ -201,4 +263,5 @@ TEST_CASE("a fit is the same for a seed whatever the thread count", "[fitting][d
     CHECK(motion::metric_to_json(one.fitted) == motion::metric_to_json(two.fitted));
     CHECK(one.loss == two.loss);
     CHECK(one.cv_loss == two.cv_loss);
+    CHECK(one.cv_log_likelihood == two.cv_log_likelihood);
 }

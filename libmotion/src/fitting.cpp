@@ -1,12 +1,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <motion/clip_distance.hpp>
 #include <motion/fitting.hpp>
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>
 #include <numeric>
 #include <random>
+#include <span>
 
 #include "floor_fit.hpp"
 #include "random.hpp"
@@ -16,9 +18,10 @@ namespace {
 
 constexpr std::array<term_kind, 3> all_terms{term_kind::angles, term_kind::positions, term_kind::velocities};
 
-/// The differences of one frame pair, per term and scored point, as the frame metric sees them.
-void sample_pair(const frame_features& a, const frame_features& b, int i, int j, fit_samples::pair& out) {
-    const detail::floor_fit t = detail::fit_frames(a, b, i, j);
+/// The differences of one frame pair, per term and scored point, as the frame metric sees them,
+/// with B moved by `t`.
+void sample_pair(const frame_features& a, const frame_features& b, int i, int j, const detail::floor_fit& t,
+                 fit_samples::pair& out) {
     const auto distance = [](double dx, double dy, double dz) {
         return static_cast<float>(std::sqrt(dx * dx + dy * dy + dz * dz));
     };
@@ -100,11 +103,105 @@ int measure_parameters(measure_kind kind) {
     return kind == measure_kind::sigmoid ? 2 : kind == measure_kind::power ? 1 : 0;
 }
 
-/// The fit's model over a set of pairs: D = M(theta) w, and the loss after the best scale.
+/// The six pairs of a trial, in the order of fit_samples::trial.
+constexpr std::array<std::pair<int, int>, 6> trial_pairs{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+
+/// The choice model's loss at D: the mean over the trials of -log P(chosen), with
+/// P(p) = exp(-D_p) / sum over the trial's pairs of exp(-D_q). With `gradient` and `hessian`,
+/// its first and second derivatives by D; with `slope` and `curvature`, those of the loss at
+/// beta D by beta at 1.
+double choice_loss(std::span<const fit_samples::trial> trials, const Eigen::VectorXd& d,
+                   Eigen::VectorXd* gradient = nullptr, double* slope = nullptr, double* curvature = nullptr,
+                   Eigen::MatrixXd* hessian = nullptr) {
+    if (gradient) gradient->setZero(d.size());
+    if (hessian) hessian->setZero(d.size(), d.size());
+    const auto n = static_cast<Eigen::Index>(trials.size());
+    // exp once per pair, not per trial and pair, shifted by the least D so that it cannot
+    // overflow; a trial whose six all underflow is shifted by its own least.
+    const double least = d.size() > 0 ? d.minCoeff() : 0;
+    const Eigen::ArrayXd e = (least - d.array()).exp();
+    Eigen::ArrayXd totals(n), shifts(n);
+    double chosen = 0, first = 0, second = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+        const auto& t = trials[static_cast<std::size_t>(k)];
+        std::array<double, 6> ep{};
+        double total = 0;
+        for (int p = 0; p < 6; ++p) total += ep[p] = e[t.pairs[p]];
+        shifts[k] = least;
+        if (!(total > 1e-250)) {
+            double own = d[t.pairs[0]];
+            for (int p = 1; p < 6; ++p) own = std::min(own, d[t.pairs[p]]);
+            total = 0;
+            for (int p = 0; p < 6; ++p) total += ep[p] = std::exp(own - d[t.pairs[p]]);
+            shifts[k] = own;
+        }
+        totals[k] = total;
+        chosen += d[t.pairs[t.chosen]];
+        const double inverse = 1 / total;
+        double mean = 0, square = 0;
+        for (int p = 0; p < 6; ++p) {
+            const double probability = ep[p] * inverse, value = d[t.pairs[p]];
+            if (gradient) (*gradient)[t.pairs[p]] -= probability;
+            mean += probability * value;
+            square += probability * value * value;
+            if (hessian) {  // the softmax's covariance: diag(P) - P P'
+                (*hessian)(t.pairs[p], t.pairs[p]) += probability;
+                for (int q = 0; q < 6; ++q)
+                    (*hessian)(t.pairs[p], t.pairs[q]) -= probability * ep[q] * inverse;
+            }
+        }
+        if (gradient) (*gradient)[t.pairs[t.chosen]] += 1;
+        first += d[t.pairs[t.chosen]] - mean;
+        second += square - mean * mean;
+    }
+    const double count = static_cast<double>(std::max<Eigen::Index>(n, 1));
+    if (gradient) *gradient /= count;
+    if (hessian) *hessian /= count;
+    if (slope) *slope = first / count;
+    if (curvature) *curvature = second / count;
+    return (chosen - shifts.sum() + totals.log().sum()) / count;
+}
+
+/// The beta >= 0 that fits the choices best with D scaled by it (the loss is convex in beta):
+/// Newton's method with halving steps.
+double best_choice_scale(std::span<const fit_samples::trial> trials, const Eigen::VectorXd& d) {
+    double beta = 1, slope = 0, curvature = 0;
+    double loss = choice_loss(trials, d, nullptr, &slope, &curvature);
+    for (int it = 0; it < 100; ++it) {
+        // The derivatives at beta D by beta are those at D's direction, over beta's scale.
+        const double g = slope / beta, h = curvature / (beta * beta);
+        if (!(h > 0)) break;
+        double step = g / h;
+        bool moved = false;
+        for (int tries = 0; tries < 30 && !moved; ++tries, step /= 2) {
+            const double trial = std::max(beta - step, beta / 16);
+            double trial_slope = 0, trial_curvature = 0;
+            const double l = choice_loss(trials, trial * d, nullptr, &trial_slope, &trial_curvature);
+            if (l < loss) {
+                moved = std::abs(trial - beta) > 1e-10 * beta;
+                beta = trial;
+                loss = l;
+                slope = trial_slope;
+                curvature = trial_curvature;
+            }
+        }
+        if (!moved) break;
+    }
+    return beta;
+}
+
+/// The fit's model: D = M(theta) w over a set of pairs, and the objective's loss at D.
 class fit_model {
   public:
-    fit_model(const fit_samples& samples, const std::vector<int>& pairs, const fit_options& options)
-        : pairs_(pairs), kind_(options.kind) {
+    /// The table objective over `pairs` (indices into samples.pairs) and their `targets`, or the
+    /// votes objective over `trials` (indices into samples.trials) and every sampled pair.
+    fit_model(const fit_samples& samples, const fit_options& options, std::vector<int> pairs,
+              std::vector<double> targets, const std::vector<int>& trials)
+        : objective_(options.objective),
+          pairs_(std::move(pairs)),
+          kind_(options.kind),
+          target_(std::move(targets)) {
+        for (const int t : trials) trials_.push_back(samples.trials[t]);
         for (int t = 0; t < 3; ++t)
             if (options.terms[t])
                 for (std::size_t p = 0; p < samples.points[t].size(); ++p)
@@ -122,12 +219,13 @@ class fit_model {
                 all.insert(all.end(), s.x[t].begin() + static_cast<std::ptrdiff_t>(p) * s.steps,
                            s.x[t].begin() + static_cast<std::ptrdiff_t>(p + 1) * s.steps);
             }
-            target_.push_back(s.target);
         }
         x_ = Eigen::Map<const Eigen::ArrayXf>(all.data(), static_cast<Eigen::Index>(all.size()));
-        const double mean =
-            std::accumulate(target_.begin(), target_.end(), 0.0) / static_cast<double>(target_.size());
-        for (const double p : target_) spread_ += (p - mean) * (p - mean);
+        if (!target_.empty()) {
+            const double mean =
+                std::accumulate(target_.begin(), target_.end(), 0.0) / static_cast<double>(target_.size());
+            for (const double p : target_) spread_ += (p - mean) * (p - mean);
+        }
         if (measure_parameters(kind_) == 0) {
             measured f;
             apply_measure(x_, kind_, 0, 0, false, f);
@@ -139,6 +237,8 @@ class fit_model {
     const std::vector<std::pair<int, int>>& column_terms() const { return columns_; }
     const std::vector<double>& targets() const { return target_; }
     double spread() const { return std::max(spread_, 1e-300); }
+    fit_objective objective() const { return objective_; }
+    std::span<const fit_samples::trial> trials() const { return trials_; }
 
     /// The pairs x columns matrix of mean F for the measure parameters, and its derivatives.
     void tables(const std::array<double, 2>& theta, bool derivatives, Eigen::MatrixXd& m, Eigen::MatrixXd& d1,
@@ -156,17 +256,41 @@ class fit_model {
         }
     }
 
-    /// The normalized loss of predictions D, and the best scale.
-    double loss(const Eigen::VectorXd& d, double* scale = nullptr) const {
+    /// D = M(theta) w with F computed only where w > 0: most weights end at 0, and a trial of
+    /// the measure's parameters needs no more.
+    Eigen::VectorXd predict_at(const std::array<double, 2>& theta, const Eigen::VectorXd& w) const {
+        Eigen::VectorXd d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(pairs_.size()));
+        thread_local Eigen::ArrayXf x;
+        thread_local measured f;
+        for (int c = 0; c < columns(); ++c) {
+            if (!(w[c] > 0)) continue;
+            for (Eigen::Index r = 0; r < d.size(); ++r) {
+                const auto [begin, steps] = segments_[static_cast<std::size_t>(r) * columns() + c];
+                x = x_.segment(begin, steps);
+                apply_measure(x, kind_, theta[0], theta[1], false, f);
+                d[r] += w[c] * static_cast<double>(f.value.sum()) / steps;
+            }
+        }
+        return d;
+    }
+
+    /// The objective's loss at predictions D.
+    double loss(const Eigen::VectorXd& d) const {
+        if (objective_ == fit_objective::votes) return choice_loss(trials_, d);
         const Eigen::Map<const Eigen::VectorXd> p(target_.data(), static_cast<Eigen::Index>(target_.size()));
         const double dd = d.squaredNorm();
         const double s = dd > 0 ? p.dot(d) / dd : 0;
-        if (scale) *scale = s;
         return (p - s * d).squaredNorm() / spread();
     }
 
-    /// d loss / d D for predictions D (the best scale moves with D; its own derivative is 0).
+    /// d loss / d D at predictions D (for the table, the best scale moves with D; its own
+    /// derivative is 0).
     Eigen::VectorXd loss_gradient(const Eigen::VectorXd& d) const {
+        if (objective_ == fit_objective::votes) {
+            Eigen::VectorXd g;
+            choice_loss(trials_, d, &g);
+            return g;
+        }
         const Eigen::Map<const Eigen::VectorXd> p(target_.data(), static_cast<Eigen::Index>(target_.size()));
         const double dd = d.squaredNorm();
         const double s = dd > 0 ? p.dot(d) / dd : 0;
@@ -186,12 +310,14 @@ class fit_model {
         return out;
     }
 
+    fit_objective objective_;
     std::vector<int> pairs_;
     measure_kind kind_;
     std::vector<std::pair<int, int>> columns_;  ///< (term, index into the term's points)
     std::vector<std::pair<Eigen::Index, int>> segments_;
     Eigen::ArrayXf x_;
     std::vector<double> target_;
+    std::vector<fit_samples::trial> trials_;
     double spread_ = 0;
     Eigen::MatrixXd fixed_;
 };
@@ -211,8 +337,8 @@ void clamp_theta(measure_kind kind, std::array<double, 2>& theta) {
 /// Projected gradient descent on the weights for fixed tables m, with a backtracking step. D = m w
 /// is linear in the weights, so the loss after the best scale, (P.P - (q.w)^2 / w'Gw) / spread with
 /// q = m'P and G = m'm, needs only these small products per trial step. Returns the loss.
-double descend_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::VectorXd& weights,
-                       int iterations) {
+double descend_table_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::VectorXd& weights,
+                             int iterations) {
     const Eigen::Map<const Eigen::VectorXd> p(model.targets().data(),
                                               static_cast<Eigen::Index>(model.targets().size()));
     const Eigen::VectorXd q = m.transpose() * p;
@@ -252,10 +378,77 @@ double descend_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::
     return loss;
 }
 
+/// The same for the votes objective, which is convex in D = m w, by projected Newton steps
+/// (Bertsekas): weights near 0 that the gradient pushes down are held at 0, the others take the
+/// step of the loss's Hessian m' H m (H the choices' by D), damped (Levenberg-Marquardt) until the
+/// loss falls: the columns of m can be nearly alike, and an undamped step along a flat direction
+/// would be cut short by the bounds. The weights' scale is the choice model's 1 / tau.
+double descend_choice_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::VectorXd& weights,
+                              int iterations) {
+    Eigen::VectorXd gradient;
+    Eigen::MatrixXd hessian;
+    double loss = choice_loss(model.trials(), m * weights, &gradient, nullptr, nullptr, &hessian);
+    double damping = 1e-6;
+    for (int it = 0; it < iterations; ++it) {
+        const Eigen::VectorXd g = m.transpose() * gradient;
+        const double eps =
+            std::min(1e-3 * weights.maxCoeff(), (weights - (weights - g).cwiseMax(0.0)).norm());
+        std::vector<Eigen::Index> free;
+        for (Eigen::Index k = 0; k < weights.size(); ++k)
+            if (weights[k] > eps || g[k] < 0) free.push_back(k);
+        if (free.empty()) break;
+        const auto f = static_cast<Eigen::Index>(free.size());
+        // The Hessian of the free weights only: most weights end held at 0.
+        Eigen::MatrixXd mf(m.rows(), f);
+        Eigen::VectorXd gf(f);
+        for (Eigen::Index r = 0; r < f; ++r) {
+            mf.col(r) = m.col(free[r]);
+            gf[r] = g[free[r]];
+        }
+        const Eigen::MatrixXd hf = mf.transpose() * (hessian * mf);
+        const Eigen::VectorXd diagonal = hf.diagonal().cwiseMax(1e-12 * hf.diagonal().maxCoeff() + 1e-300);
+        const double before = loss;
+        bool moved = false;
+        for (int tries = 0; tries < 12 && !moved; ++tries, damping *= 10) {
+            Eigen::MatrixXd damped = hf;
+            damped.diagonal() += damping * diagonal;
+            const Eigen::VectorXd step = damped.ldlt().solve(-gf);
+            // At the minimum to rounding no step lowers the loss: stop before trying.
+            if (!(-gf.dot(step) > 1e-10 * loss)) break;
+            Eigen::VectorXd w = weights;
+            for (Eigen::Index k = 0; k < w.size(); ++k)
+                if (weights[k] <= eps && g[k] >= 0) w[k] = 0;
+            for (Eigen::Index r = 0; r < f; ++r) w[free[r]] = std::max(w[free[r]] + step[r], 0.0);
+            if (!(w.sum() > 0)) continue;
+            Eigen::VectorXd trial_gradient;
+            Eigen::MatrixXd trial_hessian;
+            const double l =
+                choice_loss(model.trials(), m * w, &trial_gradient, nullptr, nullptr, &trial_hessian);
+            if (l < loss) {
+                weights = w;
+                loss = l;
+                gradient = std::move(trial_gradient);
+                hessian = std::move(trial_hessian);
+                moved = true;
+            }
+        }
+        damping = std::max(damping / 100, 1e-9);
+        // To 1e-6: finer changes of the log-likelihood per trial mean nothing with noisy votes.
+        if (!moved || before - loss <= 1e-6 * std::max(before, 1e-12)) break;
+    }
+    return loss;
+}
+
+double descend_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::VectorXd& weights,
+                       int iterations) {
+    return model.objective() == fit_objective::votes ? descend_choice_weights(model, m, weights, iterations)
+                                                     : descend_table_weights(model, m, weights, iterations);
+}
+
 /// One random start, descended to a minimum. The weights are descended fully for the current
 /// measure parameters (cheap), then the parameters take one gradient step with a backtracking
-/// line search (each trial recomputes F over every sample, the costly part), until neither
-/// improves. s and n move in log space, where their scales are alike.
+/// line search (each trial recomputes F over the samples of the weighted points, the costly
+/// part), until neither improves. s and n move in log space, where their scales are alike.
 start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64& random, int iterations) {
     start_result r;
     r.weights.resize(model.columns());
@@ -267,8 +460,16 @@ start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64&
     const int parameters = measure_parameters(kind);
     Eigen::MatrixXd m, d1, d2;
     model.tables(r.theta, parameters > 0, m, d1, d2);
+    // The votes' loss depends on D's scale: start where D averages 1.
+    if (model.objective() == fit_objective::votes) {
+        const double mean = (m * r.weights).mean();
+        if (mean > 0) r.weights /= mean;
+    }
     // With no measure parameters this is the whole descent, and each step is cheap: go further.
     r.loss = descend_weights(model, m, r.weights, parameters == 0 ? 10 * iterations : iterations);
+    // Between the measure's steps, Newton's steps on the votes' weights need not go all the way:
+    // two keep up with the parameters, and the last descent goes to the end.
+    const bool newton = model.objective() == fit_objective::votes;
     double step = 0.1;
     for (int outer = 0; parameters > 0 && outer < iterations / 10; ++outer) {
         const double before = r.loss;
@@ -283,13 +484,11 @@ start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64&
             std::array<double, 2> theta{r.theta[0] * std::exp(-step * g[0] / norm),
                                         r.theta[1] - step * g[1] / norm};
             clamp_theta(kind, theta);
-            Eigen::MatrixXd tm, unused1, unused2;
-            model.tables(theta, false, tm, unused1, unused2);
-            const double l = model.loss(tm * r.weights);
+            const double l = model.loss(model.predict_at(theta, r.weights));
             if (l < r.loss) {
                 r.theta = theta;
                 model.tables(r.theta, true, m, d1, d2);
-                r.loss = descend_weights(model, m, r.weights, iterations);
+                r.loss = descend_weights(model, m, r.weights, newton ? 2 : iterations);
                 step *= 2;
                 moved = true;
                 break;
@@ -297,6 +496,7 @@ start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64&
         }
         if (!moved || before - r.loss <= 1e-6 * std::max(before, 1e-12)) break;  // a minimum, to 1e-6
     }
+    if (newton && parameters > 0) r.loss = descend_weights(model, m, r.weights, iterations);
     return r;
 }
 
@@ -352,10 +552,14 @@ double spearman_correlation(const std::vector<double>& x, const std::vector<doub
     return pearson_correlation(ranks(x), ranks(y));
 }
 
-fit_samples sample_for_fit(const std::vector<frame_features>& clips, const distance_table& table,
-                           int threads) {
+fit_samples sample_for_fit(const std::vector<frame_features>& clips, const distance_table& table, int threads,
+                           std::span<const frame_features> curves) {
     if (clips.size() != table.clips.size() || clips.empty())
         throw input_error("fit", "the table has " + std::to_string(table.clips.size()) + " clips but " +
+                                     std::to_string(clips.size()) + " were given");
+    if (curves.empty()) curves = clips;
+    if (curves.size() != clips.size())
+        throw input_error("fit", "the curves come from " + std::to_string(curves.size()) + " clips but " +
                                      std::to_string(clips.size()) + " were given");
     fit_samples samples;
     samples.base = clips.front().scoring_metric;
@@ -377,16 +581,19 @@ fit_samples sample_for_fit(const std::vector<frame_features>& clips, const dista
 
     std::vector<gait_period> periods(n);
     parallel_for(static_cast<std::size_t>(n), threads,
-                 [&](std::size_t k) { periods[k] = find_period(clips[k]); });
+                 [&](std::size_t k) { periods[k] = find_period(curves[k]); });
     parallel_for(samples.pairs.size(), threads, [&](std::size_t k) {
         auto& pair = samples.pairs[k];
         const auto comparison =
-            compare_periods(clips[pair.a], periods[pair.a], clips[pair.b], periods[pair.b]);
+            compare_periods(curves[pair.a], periods[pair.a], curves[pair.b], periods[pair.b]);
         pair.steps = static_cast<int>(comparison.curve.size());
         std::array<std::vector<float>, 3> step_major;
         for (const auto& [i, j] : comparison.curve) {
             fit_samples::pair one;
-            sample_pair(clips[pair.a], clips[pair.b], i, j, one);
+            // The curves' clips share the clips' coordinates (centre and length unit), so their
+            // alignment moves the clips' points.
+            sample_pair(clips[pair.a], clips[pair.b], i, j,
+                        detail::fit_frames(curves[pair.a], curves[pair.b], i, j), one);
             for (int t = 0; t < 3; ++t)
                 step_major[t].insert(step_major[t].end(), one.x[t].begin(), one.x[t].end());
         }
@@ -402,20 +609,107 @@ fit_samples sample_for_fit(const std::vector<frame_features>& clips, const dista
     return samples;
 }
 
+void attach_trials(fit_samples& samples, const experiment& votes) {
+    if (votes.clips != samples.clips)
+        throw input_error("fit", "the votes' clips are not the fit samples' clips, in the same order");
+    std::map<std::string, int> clip_index;
+    for (std::size_t k = 0; k < votes.clips.size(); ++k) clip_index[votes.clips[k]] = static_cast<int>(k);
+    std::map<std::pair<int, int>, int> pair_index;
+    for (std::size_t k = 0; k < samples.pairs.size(); ++k)
+        pair_index[{samples.pairs[k].a, samples.pairs[k].b}] = static_cast<int>(k);
+    const auto sampled = [&](int a, int b) {
+        const auto found = pair_index.find(std::minmax(a, b));
+        return found == pair_index.end() ? -1 : found->second;
+    };
+    for (const auto& t : votes.trials) {
+        std::array<int, 4> shown{};
+        for (int k = 0; k < 4; ++k) shown[k] = clip_index.at(t.shown[k]);
+        const int chosen = sampled(clip_index.at(t.chosen[0]), clip_index.at(t.chosen[1]));
+        fit_samples::trial one;
+        bool complete = chosen >= 0;
+        for (int p = 0; p < 6 && complete; ++p) {
+            one.pairs[p] = sampled(shown[trial_pairs[p].first], shown[trial_pairs[p].second]);
+            complete = one.pairs[p] >= 0;
+            if (one.pairs[p] == chosen) one.chosen = p;
+        }
+        if (complete) samples.trials.push_back(one);
+    }
+}
+
+namespace {
+
+/// The pairs shown in some of the trials and 1 - chosen / shown of each: the table of those trials.
+void trials_table(const fit_samples& samples, const std::vector<int>& trials, std::vector<int>& pairs,
+                  std::vector<double>& distances) {
+    std::vector<int> shown(samples.pairs.size(), 0), chosen(samples.pairs.size(), 0);
+    for (const int t : trials) {
+        const auto& trial = samples.trials[t];
+        for (const int p : trial.pairs) ++shown[p];
+        ++chosen[trial.pairs[trial.chosen]];
+    }
+    pairs.clear();
+    distances.clear();
+    for (std::size_t p = 0; p < shown.size(); ++p)
+        if (shown[p] > 0) {
+            pairs.push_back(static_cast<int>(p));
+            distances.push_back(1 - static_cast<double>(chosen[p]) / shown[p]);
+        }
+}
+
+std::vector<double> picked(const Eigen::VectorXd& d, const std::vector<int>& pairs) {
+    std::vector<double> out;
+    for (const int p : pairs) out.push_back(d[p]);
+    return out;
+}
+
+/// s of the table's loss: the scale that fits D to the distances best.
+double best_table_scale(const std::vector<double>& d, const std::vector<double>& distances) {
+    double pd = 0, dd = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        pd += distances[k] * d[k];
+        dd += d[k] * d[k];
+    }
+    return dd > 0 ? pd / dd : 0;
+}
+
+std::vector<fit_samples::trial> chosen_trials(const fit_samples& samples, const std::vector<int>& trials) {
+    std::vector<fit_samples::trial> out;
+    for (const int t : trials) out.push_back(samples.trials[t]);
+    return out;
+}
+
+}  // namespace
+
 fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
-    std::vector<int> all(samples.pairs.size());
-    std::iota(all.begin(), all.end(), 0);
-    const fit_model model(samples, all, options);
+    if (options.objective == fit_objective::votes && samples.trials.empty())
+        throw input_error("fit", "the votes objective needs the experiment's trials, and none was attached");
+    std::vector<int> every_pair(samples.pairs.size()), every_trial(samples.trials.size());
+    std::iota(every_pair.begin(), every_pair.end(), 0);
+    std::iota(every_trial.begin(), every_trial.end(), 0);
+    std::vector<double> table;
+    for (const auto& pair : samples.pairs) table.push_back(pair.target);
+    const fit_model model(samples, options, every_pair, table, every_trial);
     const start_result best = best_of_starts(model, options, options.starts, options.seed);
 
     fit_result result;
+    result.objective = options.objective;
     result.kind = options.kind;
     result.starts = options.starts;
-    const Eigen::VectorXd d = predict(model, best);
-    result.loss = model.loss(d, &result.scale);
+    result.loss = best.loss;
+    // The weights reported sum to 1: for the votes their scale is 1 / tau, reported apart.
+    const Eigen::VectorXd weights = best.weights / best.weights.sum();
+    const Eigen::VectorXd d = predict(model, best) / best.weights.sum();
     const std::vector<double> predicted(d.data(), d.data() + d.size());
-    result.pearson = pearson_correlation(predicted, model.targets());
-    result.spearman = spearman_correlation(predicted, model.targets());
+    result.scale = best_table_scale(predicted, table);
+    result.pearson = pearson_correlation(predicted, table);
+    result.spearman = spearman_correlation(predicted, table);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    result.tau = result.log_likelihood = nan;
+    if (!samples.trials.empty()) {
+        const double beta = best_choice_scale(samples.trials, d);
+        result.tau = 1 / beta;
+        result.log_likelihood = -choice_loss(samples.trials, beta * d);
+    }
 
     // The fitted metric: the base metric with the fitted measure and weights, every point named.
     metric& m = result.fitted;
@@ -430,8 +724,7 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
     if (options.kind == measure_kind::power) m.measure.n = best.theta[0];
     std::array<double, 3> largest{0, 0, 0};
     for (int c = 0; c < model.columns(); ++c)
-        largest[model.column_terms()[c].first] =
-            std::max(largest[model.column_terms()[c].first], best.weights[c]);
+        largest[model.column_terms()[c].first] = std::max(largest[model.column_terms()[c].first], weights[c]);
     for (const term_kind kind : all_terms) {
         metric_term& term = m.term(kind);
         term = metric_term::with_coefficient(options.terms[static_cast<int>(kind)] ? 1.0 : 0.0);
@@ -440,35 +733,48 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
     for (int c = 0; c < model.columns(); ++c) {
         const auto [t, p] = model.column_terms()[c];
         const std::string& name = samples.point_names[samples.points[t][p]];
-        m.term(all_terms[t]).weights[name] = best.weights[c];
-        result.weights[t].emplace_back(name, best.weights[c]);
-        if (best.weights[c] < 0.01 * largest[t])
+        m.term(all_terms[t]).weights[name] = weights[c];
+        result.weights[t].emplace_back(name, weights[c]);
+        if (weights[c] < 0.01 * largest[t])
             result.near_zero.push_back(std::string(term_name(all_terms[t])) + ":" + name);
     }
 
-    // k-fold cross-validation on held-out pairs, with a twentieth of the starts per fold.
-    result.cv_loss = result.cv_spearman = std::numeric_limits<double>::quiet_NaN();
-    const int folds = std::min<int>(options.folds, static_cast<int>(all.size()));
+    // k-fold cross-validation on held-out trials, with a twentieth of the starts per fold.
+    result.cv_log_likelihood = result.cv_loss = result.cv_spearman = nan;
+    const int folds = std::min<int>(options.folds, static_cast<int>(every_trial.size()));
     if (folds >= 2) {
-        std::vector<int> order = all;
+        std::vector<int> order = every_trial;
         std::mt19937_64 shuffle(options.seed);
         for (std::size_t k = order.size() - 1; k > 0; --k) std::swap(order[k], order[shuffle() % (k + 1)]);
+        // Every pair's D under a fold's weights, whatever pairs the fold was fitted to.
+        fit_options every_pair_options = options;
+        every_pair_options.objective = fit_objective::table;
+        const fit_model all_pairs(samples, every_pair_options, every_pair, table, {});
+        double log_likelihood = 0, spearman = 0;
         std::vector<double> held_predicted, held_target;
         for (int fold = 0; fold < folds; ++fold) {
             std::vector<int> train, test;
             for (std::size_t k = 0; k < order.size(); ++k)
                 (static_cast<int>(k % folds) == fold ? test : train).push_back(order[k]);
-            const fit_model train_model(samples, train, options);
+            std::vector<int> train_pairs, test_pairs;
+            std::vector<double> train_table, test_table;
+            trials_table(samples, train, train_pairs, train_table);
+            trials_table(samples, test, test_pairs, test_table);
+            const fit_model train_model(samples, options,
+                                        options.objective == fit_objective::table ? train_pairs : every_pair,
+                                        train_table, train);
             const start_result r = best_of_starts(train_model, options, std::max(10, options.starts / 20),
                                                   options.seed + fold + 1);
-            double scale = 0;
-            train_model.loss(predict(train_model, r), &scale);
-            const fit_model test_model(samples, test, options);
-            const Eigen::VectorXd prediction = scale * predict(test_model, r);
-            held_predicted.insert(held_predicted.end(), prediction.data(),
-                                  prediction.data() + prediction.size());
-            held_target.insert(held_target.end(), test_model.targets().begin(), test_model.targets().end());
+            const Eigen::VectorXd fold_d = predict(all_pairs, r) / r.weights.sum();
+            const double beta = best_choice_scale(chosen_trials(samples, train), fold_d);
+            log_likelihood -=
+                choice_loss(chosen_trials(samples, test), beta * fold_d) * static_cast<double>(test.size());
+            const double scale = best_table_scale(picked(fold_d, train_pairs), train_table);
+            for (const double x : picked(fold_d, test_pairs)) held_predicted.push_back(scale * x);
+            held_target.insert(held_target.end(), test_table.begin(), test_table.end());
+            spearman += spearman_correlation(picked(fold_d, test_pairs), test_table);
         }
+        result.cv_log_likelihood = log_likelihood / static_cast<double>(every_trial.size());
         const double mean = std::accumulate(held_target.begin(), held_target.end(), 0.0) /
                             static_cast<double>(held_target.size());
         double error = 0, spread = 0;
@@ -477,9 +783,34 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
             spread += std::pow(held_target[k] - mean, 2);
         }
         result.cv_loss = error / std::max(spread, 1e-300);
-        result.cv_spearman = spearman_correlation(held_predicted, held_target);
+        result.cv_spearman = spearman / folds;
     }
     return result;
+}
+
+std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, const experiment& votes,
+                                             const metric& base, const fit_options& options, int rounds) {
+    if (rounds < 1) throw input_error("fit", "rounds must be at least 1, not " + std::to_string(rounds));
+    const auto features_under = [&](const metric& m) {
+        std::vector<frame_features> features(clips.size());
+        parallel_for(clips.size(), options.threads,
+                     [&](std::size_t k) { features[k] = make_features(clips[k], m); });
+        return features;
+    };
+    const std::vector<frame_features> features = features_under(base);
+    const distance_table table = make_distance_table(votes);
+    std::vector<fit_result> results;
+    std::vector<frame_features> curves;
+    for (int round = 0; round < rounds; ++round) {
+        fit_samples samples = sample_for_fit(features, table, options.threads, curves);
+        attach_trials(samples, votes);
+        // The curves move the minimum a little, not to another valley: later rounds need fewer starts.
+        fit_options round_options = options;
+        if (round > 0) round_options.starts = std::max(10, options.starts / 10);
+        results.push_back(fit_metric(samples, round_options));
+        if (round + 1 < rounds) curves = features_under(results.back().fitted);
+    }
+    return results;
 }
 
 }  // namespace motion

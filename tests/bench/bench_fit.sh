@@ -2,13 +2,19 @@
 # Benchmark of the research pipeline on the 21 walks of Bandai Namco dataset 2: the distance
 # table, and a fit of all four measures with 1000 starts each to a simulated participant's votes
 # (the walk-through of docs/fitting.md). Prints wall times and peak memory.
-#   tests/bench/bench_fit.sh [BUILD_DIR]
+# With OUT_DIR, the plan, votes, fitted metric and report stay there.
+#   tests/bench/bench_fit.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 graphbuild=${1:-build-tests}/graphbuild/graphbuild
 walks=(../shared/data/walk_styles/bandai_namco_2/*.bvh)
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+if [ -n "${2:-}" ]; then
+    out=$2
+    mkdir -p "$out"
+else
+    out=$(mktemp -d)
+    trap 'rm -rf "$out"' EXIT
+fi
 measure() {  # label, command...: runs it, then prints its wall time and peak memory
     local label=$1
     shift

@@ -161,6 +161,14 @@ cli_test(fit EXIT 0 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh ${
          ${demo}/walk_turn_left.bvh ${demo}/walk_turn_right.bvh --votes ${work}/votes.json --measure abs --starts 4 --folds 0
          --out ${work}/fitted.json --report ${work}/report.json FILE ${work}/report.json "\"near_zero\"")
 set_tests_properties(cli.fit PROPERTIES FIXTURES_SETUP demo_fit)
+cli_test(fit_table_rounds EXIT 0 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh
+         ${demo}/walk_turn_left.bvh ${demo}/walk_turn_right.bvh --votes ${work}/votes.json --measure abs --starts 4 --folds 2
+         --objective table --rounds 2 --out ${work}/fitted_table.json --report ${work}/report_table.json
+         FILE ${work}/report_table.json "\"objective\": \"table\",.*\"cv_log_likelihood\": -[0-9.e+-]+,.*\"rounds\": \\[\n *\\{\n *\"loss\": [0-9.e+-]+,.*\\},\n *\\{")
+cli_test(fit_bad_objective EXIT 2 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json
+         --objective likelihood --out ${work}/never.json NO_FILE ${work}/never.json STDERR_MATCHES "^graphbuild: error: --objective: likelihood not in")
+cli_test(fit_zero_rounds EXIT 2 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json
+         --rounds 0 --out ${work}/never.json NO_FILE ${work}/never.json STDERR_MATCHES "^graphbuild: error: --rounds: Value 0 not in range")
 cli_test(fitted_metric_scores EXIT 0 NEEDS demo_fit ARGS matrix ${demo}/walk_normal.bvh --metric ${work}/fitted.json --csv ${work}/fitted.csv
          FILE ${work}/fitted.csv "^[0-9.e+-]+,[0-9.e+-]+,")
 file(WRITE ${work}/bad_votes.json "{\"clips\": [\"a\", \"b\", \"c\", \"d\"], \"trials\": [{\"shown\": [\"a\", \"b\", \"c\", \"d\"], \"chosen\": [\"a\", \"x\"]}]}")
