@@ -20,5 +20,6 @@ void add_design_command(CLI::App& app);
 void add_table_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
+void add_experiment_command(CLI::App& app);
 
 }  // namespace graphbuild

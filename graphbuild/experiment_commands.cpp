@@ -1,10 +1,11 @@
-// design, table, simulate and fit: perceptual experiments and fitting the metric to them.
+// design, table, simulate, fit and experiment: perceptual experiments and fitting the metric to them.
 
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <motion/bvh.hpp>
 #include <motion/clip_distance.hpp>
+#include <motion/experiment_page.hpp>
 #include <motion/files.hpp>
 #include <motion/fitting.hpp>
 #include <motion/input_error.hpp>
@@ -268,6 +269,47 @@ void add_fit_command(CLI::App& app) {
         if (!opts->report.empty())
             outputs.add(opts->report, [&](std::ostream& out) { out << report.dump(2) << "\n"; });
         outputs.commit();
+    });
+}
+
+void add_experiment_command(CLI::App& app) {
+    struct options {
+        std::string plan, out, three;
+        std::vector<std::string> clips;
+        motion::experiment_page_settings page;
+    };
+    auto opts = std::make_shared<options>();
+    auto* cmd = app.add_subcommand(
+        "experiment", "Write the web page that runs a plan with a participant and gives their votes file");
+    cmd->add_option("--plan", opts->plan, "The plan from design")->required();
+    cmd->add_option("--clips", opts->clips, "The plan's clips as BVH files")->required();
+    cmd->add_option("--out", opts->out, "The page's folder (made if missing; open its index.html)")
+        ->required();
+    cmd->add_option("--break-every", opts->page.break_every,
+                    "A break after every N trials (default 20; 0: none)")
+        ->check(CLI::Range(0, 100000));
+    cmd->add_option("--fps", opts->page.fps, "The rate the walks play at (default 30)")
+        ->check(CLI::Range(1.0, 240.0));
+    cmd->add_option("--three", opts->three,
+                    "three.js to copy into the page (default " + opts->page.three_js.string() +
+                        ", Debian's libjs-three)");
+    cmd->callback([opts] {
+        if (!opts->three.empty()) opts->page.three_js = opts->three;
+        std::vector<std::filesystem::path> inputs{opts->plan, opts->page.three_js};
+        inputs.insert(inputs.end(), opts->clips.begin(), opts->clips.end());
+        motion::refuse_clobbering(inputs, {opts->out});
+        const motion::experiment plan = motion::load_experiment(opts->plan, true);
+        for (std::size_t t = 0; t < plan.trials.size(); ++t)
+            if (!plan.trials[t].chosen[0].empty())
+                throw motion::input_error(opts->plan,
+                                          "trials[" + std::to_string(t) +
+                                              "].chosen: a plan has no choices yet; this is a "
+                                              "votes file (give the plan from graphbuild design)");
+        const auto clips = experiment_clips(plan, opts->clips, opts->plan);
+        motion::write_experiment_page(plan, clips, opts->out, opts->page);
+        std::cerr << "experiment page written: open "
+                  << (std::filesystem::path(opts->out) / "index.html").string() << " in a browser ("
+                  << plan.trials.size() << " trials)\n";
     });
 }
 

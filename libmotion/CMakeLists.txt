@@ -4,6 +4,7 @@ add_library(motion
   src/blend.cpp
   src/bvh.cpp
   src/clip_distance.cpp
+  src/experiment_page.cpp
   src/features.cpp
   src/feet.cpp
   src/fitting.cpp
@@ -32,6 +33,16 @@ add_library(motion
   src/walk_log.cpp
 )
 add_library(motion::motion ALIAS motion)
+# The experiment page's files, compiled in (cmake/embed_files.cmake).
+file(GLOB page_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/experiment/*)
+set(page_header ${CMAKE_CURRENT_BINARY_DIR}/generated/experiment_page_files.hpp)
+add_custom_command(OUTPUT ${page_header}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/web/experiment -DOUT=${page_header}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${page_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the experiment page")
+target_sources(motion PRIVATE ${page_header})
+target_include_directories(motion PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(motion PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

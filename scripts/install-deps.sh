@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Installs the build and test dependencies from Debian 12 packages.
+# Installs the build and test dependencies from Debian 12 packages, and puppeteer-core from npm
+# for the experiment page's browser test.
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libboost-graph-dev nlohmann-json3-dev catch2 libcli11-dev libpng-dev
-          python3 python3-jsonschema python3-numpy)
+          python3 python3-jsonschema python3-numpy libjs-three chromium nodejs)
 as_root=()
 [ "$(id -u)" -eq 0 ] || as_root=(sudo)
 export DEBIAN_FRONTEND=noninteractive
 "${as_root[@]}" apt-get update -qq
 "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
-echo "dependencies installed: ${packages[*]}"
+# Debian's nodejs comes without npm; other builds of nodejs (NodeSource's) bring their own.
+command -v npm >/dev/null || "${as_root[@]}" apt-get install -y -qq --no-install-recommends npm >/dev/null
+(cd "$(dirname "$0")/../tests/browser" && npm ci --no-audit --no-fund --loglevel=error)
+echo "dependencies installed: ${packages[*]}, and puppeteer-core (tests/browser)"

@@ -50,6 +50,12 @@ add_subdirectory(cli)
 add_test(NAME numpy_formulation_agrees
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/numpy_agrees.py $<TARGET_FILE:graphbuild> ${MOTION_DATA_DIR})
 
+# The experiment page in headless Chromium, driven by puppeteer-core (scripts/install-deps.sh
+# installs both); its screenshots stay in the build folder as the test's artifacts.
+add_test(NAME browser.experiment_page
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/experiment_test.mjs $<TARGET_FILE:graphbuild> ${MOTION_DATA_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/browser_work)
+
 # A separate CMake project that finds the installed package and links motion::motion.
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer

@@ -3,9 +3,14 @@
 #include <catch2/catch.hpp>
 #include <motion/bvh.hpp>
 #include <motion/clip_distance.hpp>
+#include <motion/experiment_page.hpp>
+#include <motion/files.hpp>
 #include <motion/fitting.hpp>
 #include <motion/input_error.hpp>
 #include <motion/perceptual.hpp>
+#include <motion/resample.hpp>
+#include <motion/settings_error.hpp>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "test_data.hpp"
@@ -264,4 +269,50 @@ TEST_CASE("a fit is the same for a seed whatever the thread count", "[fitting][d
     CHECK(one.loss == two.loss);
     CHECK(one.cv_loss == two.cv_loss);
     CHECK(one.cv_log_likelihood == two.cv_log_likelihood);
+}
+
+TEST_CASE("the experiment page holds every walk of the plan, in place and of one size, and refuses votes",
+          "[experiment][data]") {
+    std::vector<motion::clip> clips;
+    std::vector<std::string> names;
+    for (const auto& path : test_data::all_bvh_files())
+        if (path.parent_path().filename() == "bandai_namco_2" && clips.size() < 5) {
+            clips.push_back(motion::load_bvh(path));
+            names.push_back(path.stem().string());
+        }
+    const auto plan = motion::design_trials(names, 6, 1);
+    const auto folder = std::filesystem::temp_directory_path() / "motion_experiment_page_test";
+    std::filesystem::remove_all(folder);
+    motion::write_experiment_page(plan, clips, folder, {});
+    for (const char* file : {"index.html", "experiment.js", "experiment.css", "three.min.js", "motions.js"})
+        CHECK(std::filesystem::is_regular_file(folder / file));
+    std::string text = motion::read_text_file(folder / "motions.js");
+    const std::string prefix = "window.EXPERIMENT = ";
+    REQUIRE(text.starts_with(prefix));
+    text = text.substr(prefix.size(), text.rfind(';') - prefix.size());
+    const auto page = nlohmann::json::parse(text);
+    CHECK(page["trials"].size() == 6);
+    for (std::size_t k = 0; k < clips.size(); ++k) {
+        const auto& m = page["motions"][names[k]];
+        const int frames = m["frames"], points = m["points"];
+        CHECK(frames == motion::at_rate(clips[k], 30.0).frames);
+        REQUIRE(m["positions"].size() == static_cast<std::size_t>(frames) * points * 3);
+        // On the spot: the figure's horizontal extent stays within a few length units over the
+        // whole walk (the clips travel several metres); feet on the floor at height 0.
+        double far = 0, lowest = 1e9;
+        for (std::size_t v = 0; v < m["positions"].size(); v += 3) {
+            far = std::max({far, std::abs(m["positions"][v].get<double>()),
+                            std::abs(m["positions"][v + 2].get<double>())});
+            lowest = std::min(lowest, m["positions"][v + 1].get<double>());
+        }
+        CHECK(far < 2);
+        CHECK(lowest == Approx(0).margin(1e-3));
+    }
+    motion::experiment votes = plan;
+    votes.trials[2].chosen = {votes.trials[2].shown[0], votes.trials[2].shown[1]};
+    CHECK_THROWS_AS(motion::write_experiment_page(votes, clips, folder / "votes", {}), motion::input_error);
+    CHECK(!std::filesystem::exists(folder / "votes" / "index.html"));
+    CHECK_THROWS_AS(motion::write_experiment_page(plan, clips, folder, {.break_every = -1}),
+                    motion::settings_error);
+    std::filesystem::remove_all(folder);
 }

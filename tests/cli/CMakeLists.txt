@@ -169,6 +169,20 @@ cli_test(fit_bad_objective EXIT 2 NEEDS demo_votes ARGS fit --clips ${demo}/walk
          --objective likelihood --out ${work}/never.json NO_FILE ${work}/never.json STDERR_MATCHES "^graphbuild: error: --objective: likelihood not in")
 cli_test(fit_zero_rounds EXIT 2 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json
          --rounds 0 --out ${work}/never.json NO_FILE ${work}/never.json STDERR_MATCHES "^graphbuild: error: --rounds: Value 0 not in range")
+set(demo_walks_5 ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh ${demo}/walk_turn_left.bvh ${demo}/walk_turn_right.bvh)
+cli_test(experiment_page EXIT 0 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
+         --out ${work}/page FILE ${work}/page/motions.js "^window\\.EXPERIMENT = \\{\"id\":\"[0-9a-f]+\",\"break_every\":20,")
+cli_test(experiment_votes_not_plan EXIT 1 NEEDS demo_votes ARGS experiment --plan ${work}/votes.json --clips ${demo_walks_5}
+         --out ${work}/never_page NO_FILE ${work}/never_page/index.html
+         STDERR "graphbuild: error: ${work}/votes.json: trials[0].chosen: a plan has no choices yet; this is a votes file (give the plan from graphbuild design)")
+cli_test(experiment_no_three EXIT 1 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
+         --three ${work}/no_three.js --out ${work}/never_page2 NO_FILE ${work}/never_page2/index.html
+         STDERR "graphbuild: error: ${work}/no_three.js: cannot open file")
+cli_test(experiment_not_three EXIT 1 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
+         --three ${work}/plan.json --out ${work}/never_page3 NO_FILE ${work}/never_page3/index.html
+         STDERR "graphbuild: error: ${work}/plan.json: is not three.js (no THREE in it)")
+cli_test(experiment_bad_break EXIT 2 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
+         --break-every -1 --out ${work}/never_page4 STDERR_MATCHES "^graphbuild: error: --break-every: Value -1 not in range")
 cli_test(fitted_metric_scores EXIT 0 NEEDS demo_fit ARGS matrix ${demo}/walk_normal.bvh --metric ${work}/fitted.json --csv ${work}/fitted.csv
          FILE ${work}/fitted.csv "^[0-9.e+-]+,[0-9.e+-]+,")
 file(WRITE ${work}/bad_votes.json "{\"clips\": [\"a\", \"b\", \"c\", \"d\"], \"trials\": [{\"shown\": [\"a\", \"b\", \"c\", \"d\"], \"chosen\": [\"a\", \"x\"]}]}")

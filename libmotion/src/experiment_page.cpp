@@ -1,0 +1,129 @@
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <motion/experiment_page.hpp>
+#include <motion/files.hpp>
+#include <motion/input_error.hpp>
+#include <motion/kinematics.hpp>
+#include <motion/resample.hpp>
+#include <motion/settings_error.hpp>
+#include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "experiment_page_files.hpp"
+
+namespace motion {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+double rounded(double x) {
+    return std::round(x * 1000) / 1000;  // a millimetre in metres: the file stays small
+}
+
+/// The clip as the page draws it: bones between the points at or below the pelvis, positions
+/// per frame in length units, the average travel taken out and turned to walk toward +X.
+json page_motion(const clip& original, double fps) {
+    const clip c = at_rate(original, fps);
+    const world_motion m = forward_kinematics(c);
+    const int pelvis = find_pelvis(c);
+    const double unit = auto_length_unit(c.skeleton, pelvis);
+    std::vector<int> points, index(c.skeleton.size(), -1);
+    for (int k = 0; k < c.skeleton.size(); ++k)
+        if (c.skeleton.is_at_or_below(k, pelvis)) {
+            index[k] = static_cast<int>(points.size());
+            points.push_back(k);
+        }
+    json bones = json::array();
+    for (const int k : points)
+        if (k != pelvis) bones.push_back({index[k], index[c.skeleton.points[k].parent]});
+
+    const auto pelvis_at = [&](int f) { return m.positions_at(f)[pelvis]; };
+    const Eigen::Vector3d travel = pelvis_at(c.frames - 1) - pelvis_at(0);
+    // Turned so that the travel points along +X; a walk on the spot keeps its heading.
+    const double heading =
+        std::hypot(travel.x(), travel.z()) > 0.5 * unit ? std::atan2(-travel.z(), travel.x()) : 0;
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    double floor = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < c.frames; ++f)
+        for (const int k : points) floor = std::min(floor, m.positions_at(f)[k].y());
+    json positions = json::array();
+    for (int f = 0; f < c.frames; ++f) {
+        const double along = c.frames > 1 ? static_cast<double>(f) / (c.frames - 1) : 0;
+        Eigen::Vector3d centre = pelvis_at(0) + along * travel;
+        centre.y() = floor;
+        for (const int k : points) {
+            const Eigen::Vector3d p = turn * (m.positions_at(f)[k] - centre) / unit;
+            for (int axis = 0; axis < 3; ++axis) positions.push_back(rounded(p[axis]));
+        }
+    }
+    return {{"frames", c.frames},
+            {"points", points.size()},
+            {"bones", std::move(bones)},
+            {"positions", std::move(positions)}};
+}
+
+/// FNV-1a of the plan: the page keeps its answers under this, so two plans never mix.
+std::string plan_id(std::string_view text) {
+    std::uint64_t hash = 14695981039346656037ull;
+    for (const char ch : text) hash = (hash ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+    return hex;
+}
+
+}  // namespace
+
+void experiment_page_settings::validate() const {
+    if (break_every < 0 || break_every > 100000)
+        throw settings_error("break_every", "must be in [0, 100000]");
+    if (!(std::isfinite(fps) && fps > 0 && fps <= 240)) throw settings_error("fps", "must be in (0, 240]");
+    if (three_js.empty()) throw settings_error("three_js", "must name three.js's file");
+}
+
+void write_experiment_page(const experiment& plan, const std::vector<clip>& clips,
+                           const std::filesystem::path& folder, const experiment_page_settings& settings) {
+    settings.validate();
+    if (clips.size() != plan.clips.size())
+        throw input_error("experiment page", "the plan has " + std::to_string(plan.clips.size()) +
+                                                 " clips but " + std::to_string(clips.size()) +
+                                                 " were given");
+    for (std::size_t t = 0; t < plan.trials.size(); ++t)
+        if (!plan.trials[t].chosen[0].empty())
+            throw input_error(
+                "experiment page",
+                "trials[" + std::to_string(t) + "] has choices already: give a plan (graphbuild design)");
+    const std::string three = read_text_file(settings.three_js);
+    if (three.find("THREE") == std::string::npos)
+        throw input_error(settings.three_js.string(), "is not three.js (no THREE in it)");
+
+    json trials = json::array();
+    for (const auto& t : plan.trials) trials.push_back({{"shown", t.shown}});
+    json motions = json::object();
+    double height = 0;
+    for (std::size_t k = 0; k < clips.size(); ++k) {
+        json motion = page_motion(clips[k], settings.fps);
+        const auto& p = motion["positions"];
+        for (std::size_t y = 1; y < p.size(); y += 3) height = std::max(height, p[y].get<double>());
+        motions[plan.clips[k]] = std::move(motion);
+    }
+    const std::string plan_text = experiment_to_json(plan);
+    const json page{{"id", plan_id(plan_text)},     {"break_every", settings.break_every},
+                    {"fps", settings.fps},          {"height", height > 0 ? height : 1.0},
+                    {"clips", plan.clips},          {"trials", std::move(trials)},
+                    {"motions", std::move(motions)}};
+
+    std::filesystem::create_directories(folder);
+    output_files outputs;
+    for (const auto& [name, text] : detail::experiment_page_files)
+        outputs.add(folder / name, [text = text](std::ostream& out) { out << text; });
+    outputs.add(folder / "three.min.js", [&](std::ostream& out) { out << three; });
+    outputs.add(folder / "motions.js",
+                [&](std::ostream& out) { out << "window.EXPERIMENT = " << page.dump() << ";\n"; });
+    outputs.commit();
+}
+
+}  // namespace motion
