@@ -92,9 +92,9 @@ struct fit_result {
 };
 
 /// Fits the weights (>= 0) of the chosen terms and the measure's parameters (sigmoid s and c,
-/// power n) to the objective: `starts` random starts, each a projected gradient descent with
-/// analytic gradients and a backtracking line search until it stops improving; the best start is
-/// kept. Reproducible for a seed, whatever the thread count. The votes objective needs trials.
+/// power n) to the objective: `starts` random starts, each a projected descent with analytic
+/// derivatives (Newton's steps for the votes, gradient steps for the table) and backtracking line
+/// searches until it stops improving; the best start is kept. Reproducible for a seed, whatever the thread count. The votes objective needs trials.
 fit_result fit_metric(const fit_samples& samples, const fit_options& options);
 
 /// fit_metric, then `rounds - 1` times: every pair's blending curve and alignment recomputed
