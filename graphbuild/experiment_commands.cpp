@@ -226,6 +226,7 @@ void add_fit_command(CLI::App& app) {
         fit.objective =
             opts->objective == "votes" ? motion::fit_objective::votes : motion::fit_objective::table;
         const motion::experiment votes = motion::load_experiment(opts->votes);
+        if (votes.trials.empty()) throw motion::input_error(opts->votes, "has no trials to fit");
         const auto clips = experiment_clips(votes, opts->clips, opts->votes);
         const motion::metric base = metric_from_option(opts->metric);
         const std::vector<motion::measure_kind> measures =
@@ -258,7 +259,7 @@ void add_fit_command(CLI::App& app) {
             report["fits"].push_back(std::move(fit_report));
             // The best is judged on held-out trials when there are folds, else on the fit itself.
             const auto judged = [&](const motion::fit_result& x) {
-                return opts->folds >= 2 ? -x.cv_log_likelihood : x.loss;
+                return std::isfinite(x.cv_log_likelihood) ? -x.cv_log_likelihood : x.loss;
             };
             if (!best || judged(r) < judged(*best)) best = r;
         }
@@ -299,14 +300,8 @@ void add_experiment_command(CLI::App& app) {
         inputs.insert(inputs.end(), opts->clips.begin(), opts->clips.end());
         motion::refuse_clobbering(inputs, {opts->out});
         const motion::experiment plan = motion::load_experiment(opts->plan, true);
-        for (std::size_t t = 0; t < plan.trials.size(); ++t)
-            if (!plan.trials[t].chosen[0].empty())
-                throw motion::input_error(opts->plan,
-                                          "trials[" + std::to_string(t) +
-                                              "].chosen: a plan has no choices yet; this is a "
-                                              "votes file (give the plan from graphbuild design)");
         const auto clips = experiment_clips(plan, opts->clips, opts->plan);
-        motion::write_experiment_page(plan, clips, opts->out, opts->page);
+        motion::write_experiment_page(plan, opts->plan, clips, opts->out, opts->page);
         std::cerr << "experiment page written: open "
                   << (std::filesystem::path(opts->out) / "index.html").string() << " in a browser ("
                   << plan.trials.size() << " trials)\n";

@@ -11,5 +11,7 @@ export DEBIAN_FRONTEND=noninteractive
 "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
 # Debian's nodejs comes without npm; other builds of nodejs (NodeSource's) bring their own.
 command -v npm >/dev/null || "${as_root[@]}" apt-get install -y -qq --no-install-recommends npm >/dev/null
-(cd "$(dirname "$0")/../tests/browser" && npm ci --no-audit --no-fund --loglevel=error)
+# Node.js trusts its own CA list; a machine whose system store has more (a proxy's CA) needs them.
+(cd "$(dirname "$0")/../tests/browser" &&
+    NODE_EXTRA_CA_CERTS=${NODE_EXTRA_CA_CERTS:-/etc/ssl/certs/ca-certificates.crt} npm ci --no-audit --no-fund --loglevel=error)
 echo "dependencies installed: ${packages[*]}, and puppeteer-core (tests/browser)"

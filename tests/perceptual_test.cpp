@@ -7,6 +7,7 @@
 #include <motion/files.hpp>
 #include <motion/fitting.hpp>
 #include <motion/input_error.hpp>
+#include <motion/kinematics.hpp>
 #include <motion/perceptual.hpp>
 #include <motion/resample.hpp>
 #include <motion/settings_error.hpp>
@@ -283,7 +284,7 @@ TEST_CASE("the experiment page holds every walk of the plan, in place and of one
     const auto plan = motion::design_trials(names, 6, 1);
     const auto folder = std::filesystem::temp_directory_path() / "motion_experiment_page_test";
     std::filesystem::remove_all(folder);
-    motion::write_experiment_page(plan, clips, folder, {});
+    motion::write_experiment_page(plan, "plan", clips, folder, {});
     for (const char* file : {"index.html", "experiment.js", "experiment.css", "three.min.js", "motions.js"})
         CHECK(std::filesystem::is_regular_file(folder / file));
     std::string text = motion::read_text_file(folder / "motions.js");
@@ -307,12 +308,29 @@ TEST_CASE("the experiment page holds every walk of the plan, in place and of one
         }
         CHECK(far < 2);
         CHECK(lowest == Approx(0).margin(1e-3));
+        // Turned to walk toward +X: the toes are ahead of the ankles on average.
+        const motion::skeleton& skeleton = clips[k].skeleton;
+        const int pelvis = motion::find_pelvis(clips[k]);
+        std::vector<int> index(skeleton.size(), -1);
+        for (int p = 0, n = 0; p < skeleton.size(); ++p)
+            if (skeleton.is_at_or_below(p, pelvis)) index[p] = n++;
+        const int toe = index[*skeleton.find("Toes_L")], ankle = index[*skeleton.find("Foot_L")];
+        double ahead = 0;
+        for (int f = 0; f < frames; ++f)
+            ahead += m["positions"][3 * (f * points + toe)].get<double>() -
+                     m["positions"][3 * (f * points + ankle)].get<double>();
+        CHECK(ahead / frames > 0.02);
     }
     motion::experiment votes = plan;
     votes.trials[2].chosen = {votes.trials[2].shown[0], votes.trials[2].shown[1]};
-    CHECK_THROWS_AS(motion::write_experiment_page(votes, clips, folder / "votes", {}), motion::input_error);
+    CHECK_THROWS_AS(motion::write_experiment_page(votes, "votes", clips, folder / "votes", {}),
+                    motion::input_error);
     CHECK(!std::filesystem::exists(folder / "votes" / "index.html"));
-    CHECK_THROWS_AS(motion::write_experiment_page(plan, clips, folder, {.break_every = -1}),
+    CHECK_THROWS_AS(motion::write_experiment_page(plan, "plan", clips, folder, {.break_every = -1}),
                     motion::settings_error);
+    motion::experiment empty = plan;
+    empty.trials.clear();
+    CHECK_THROWS_AS(motion::write_experiment_page(empty, "empty", clips, folder / "empty", {}),
+                    motion::input_error);
     std::filesystem::remove_all(folder);
 }

@@ -21,7 +21,7 @@ namespace {
 using json = nlohmann::ordered_json;
 
 double rounded(double x) {
-    return std::round(x * 1000) / 1000;  // a millimetre in metres: the file stays small
+    return std::round(x * 1000) / 1000;  // a thousandth of the length unit: the file stays small
 }
 
 /// The clip as the page draws it: bones between the points at or below the pelvis, positions
@@ -45,7 +45,7 @@ json page_motion(const clip& original, double fps) {
     const Eigen::Vector3d travel = pelvis_at(c.frames - 1) - pelvis_at(0);
     // Turned so that the travel points along +X; a walk on the spot keeps its heading.
     const double heading =
-        std::hypot(travel.x(), travel.z()) > 0.5 * unit ? std::atan2(-travel.z(), travel.x()) : 0;
+        std::hypot(travel.x(), travel.z()) > 0.5 * unit ? std::atan2(travel.z(), travel.x()) : 0;
     const Eigen::Matrix3d turn = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY()).toRotationMatrix();
     double floor = std::numeric_limits<double>::infinity();
     for (int f = 0; f < c.frames; ++f)
@@ -80,22 +80,23 @@ std::string plan_id(std::string_view text) {
 void experiment_page_settings::validate() const {
     if (break_every < 0 || break_every > 100000)
         throw settings_error("break_every", "must be in [0, 100000]");
-    if (!(std::isfinite(fps) && fps > 0 && fps <= 240)) throw settings_error("fps", "must be in (0, 240]");
+    if (!(std::isfinite(fps) && fps >= 1 && fps <= 240)) throw settings_error("fps", "must be in [1, 240]");
     if (three_js.empty()) throw settings_error("three_js", "must name three.js's file");
 }
 
-void write_experiment_page(const experiment& plan, const std::vector<clip>& clips,
-                           const std::filesystem::path& folder, const experiment_page_settings& settings) {
+void write_experiment_page(const experiment& plan, const std::string& plan_source,
+                           const std::vector<clip>& clips, const std::filesystem::path& folder,
+                           const experiment_page_settings& settings) {
     settings.validate();
     if (clips.size() != plan.clips.size())
-        throw input_error("experiment page", "the plan has " + std::to_string(plan.clips.size()) +
-                                                 " clips but " + std::to_string(clips.size()) +
-                                                 " were given");
+        throw input_error(plan_source, "has " + std::to_string(plan.clips.size()) + " clips but " +
+                                           std::to_string(clips.size()) + " were given");
+    if (plan.trials.empty()) throw input_error(plan_source, "has no trials");
     for (std::size_t t = 0; t < plan.trials.size(); ++t)
         if (!plan.trials[t].chosen[0].empty())
-            throw input_error(
-                "experiment page",
-                "trials[" + std::to_string(t) + "] has choices already: give a plan (graphbuild design)");
+            throw input_error(plan_source, "trials[" + std::to_string(t) +
+                                               "].chosen: a plan has no choices yet; this is a votes file "
+                                               "(give the plan from graphbuild design)");
     const std::string three = read_text_file(settings.three_js);
     if (three.find("THREE") == std::string::npos)
         throw input_error(settings.three_js.string(), "is not three.js (no THREE in it)");

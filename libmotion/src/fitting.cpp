@@ -6,6 +6,7 @@
 #include <motion/fitting.hpp>
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>
+#include <motion/settings_error.hpp>
 #include <numeric>
 #include <random>
 #include <span>
@@ -621,10 +622,20 @@ void attach_trials(fit_samples& samples, const experiment& votes) {
         const auto found = pair_index.find(std::minmax(a, b));
         return found == pair_index.end() ? -1 : found->second;
     };
-    for (const auto& t : votes.trials) {
+    const auto clip_of = [&](const std::string& name, std::size_t trial) {
+        const auto found = clip_index.find(name);
+        if (found == clip_index.end())
+            throw input_error(
+                "fit", "trials[" + std::to_string(trial) + "]: '" + name + "' is not one of the clips");
+        return found->second;
+    };
+    for (std::size_t n = 0; n < votes.trials.size(); ++n) {
+        const auto& t = votes.trials[n];
+        if (t.chosen[0].empty())
+            throw input_error("fit", "trials[" + std::to_string(n) + "] has no choice: a plan, not votes");
         std::array<int, 4> shown{};
-        for (int k = 0; k < 4; ++k) shown[k] = clip_index.at(t.shown[k]);
-        const int chosen = sampled(clip_index.at(t.chosen[0]), clip_index.at(t.chosen[1]));
+        for (int k = 0; k < 4; ++k) shown[k] = clip_of(t.shown[k], n);
+        const int chosen = sampled(clip_of(t.chosen[0], n), clip_of(t.chosen[1], n));
         fit_samples::trial one;
         bool complete = chosen >= 0;
         for (int p = 0; p < 6 && complete; ++p) {
@@ -680,7 +691,19 @@ std::vector<fit_samples::trial> chosen_trials(const fit_samples& samples, const 
 
 }  // namespace
 
+void fit_options::validate() const {
+    const auto require = [](bool ok, const char* field, const char* must) {
+        if (!ok) throw settings_error(field, std::string("must be ") + must);
+    };
+    require(starts >= 1, "starts", ">= 1");
+    require(threads >= 0, "threads", ">= 0");
+    require(folds >= 0, "folds", ">= 0");
+    require(iterations >= 1, "iterations", ">= 1");
+    require(terms[0] || terms[1] || terms[2], "terms", "at least one of angles, positions, velocities");
+}
+
 fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
+    options.validate();
     if (options.objective == fit_objective::votes && samples.trials.empty())
         throw input_error("fit", "the votes objective needs the experiment's trials, and none was attached");
     std::vector<int> every_pair(samples.pairs.size()), every_trial(samples.trials.size());

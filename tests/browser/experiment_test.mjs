@@ -1,6 +1,6 @@
 // The experiment page in headless Chromium: a scripted participant answers every trial of a small
-// plan by a fixed rule (the two clips whose names sort first), reloads the page mid-way, takes the
-// breaks, and downloads votes.json, which must hold exactly the scripted choices and pass
+// plan by a fixed rule (the two clips whose names sort first), reloads the page mid-way and during
+// a break, takes the breaks, and downloads votes.json, which must hold exactly the scripted choices and pass
 // `graphbuild table`. Screenshots go to the artifacts folder.
 //   node experiment_test.mjs GRAPHBUILD DATA_DIR WORK_DIR [CHROMIUM]
 import { execFileSync } from "node:child_process";
@@ -52,9 +52,14 @@ try {
       await tab.reload({ waitUntil: "load" });
       check(!(await visible("start-screen")), "after a reload the page asks for the participant again");
     }
-    if (await visible("break-screen")) {
-      check(t % 3 === 0, `a break after ${t} trials; every 3 was asked`);
-      await tab.screenshot({ path: path.join(artifacts, "break.png") });
+    const onBreak = await visible("break-screen");
+    check(onBreak === (t > 0 && t % 3 === 0), `after ${t} trials the break screen is ${onBreak ? "" : "not "}shown; every 3 was asked`);
+    if (onBreak) {
+      if (t === 3) {  // a reload during a break keeps it
+        await tab.reload({ waitUntil: "load" });
+        check(await visible("break-screen"), "a reload during a break skipped it");
+        await tab.screenshot({ path: path.join(artifacts, "break.png") });
+      }
       await tab.click("#continue");
     }
     check(await visible("trial-screen"), `trial ${t + 1} is not shown`);

@@ -64,11 +64,13 @@ struct fit_options {
     fit_objective objective = fit_objective::votes;
     measure_kind kind = measure_kind::abs;
     std::array<bool, 3> terms{true, true, true};  ///< which terms to fit (angles, positions, velocities)
-    int starts = 1000;
+    int starts = 1000;                            ///< random starts per fit, >= 1
     std::uint64_t seed = 1;
-    int threads = 0;
-    int folds = 5;         ///< of the trials, for the held-out measures; < 2 (or no trials): none
-    int iterations = 300;  ///< per descent, at most
+    int threads = 0;       ///< 0: all cores
+    int folds = 5;         ///< of the trials, for the held-out measures, >= 0; < 2 (or no trials): none
+    int iterations = 300;  ///< per descent, at most; >= 1
+
+    void validate() const;  ///< throws settings_error naming the field
 };
 
 struct fit_result {
@@ -94,7 +96,8 @@ struct fit_result {
 /// Fits the weights (>= 0) of the chosen terms and the measure's parameters (sigmoid s and c,
 /// power n) to the objective: `starts` random starts, each a projected descent with analytic
 /// derivatives (Newton's steps for the votes, gradient steps for the table) and backtracking line
-/// searches until it stops improving; the best start is kept. Reproducible for a seed, whatever the thread count. The votes objective needs trials.
+/// searches until it stops improving; the best start is kept. Reproducible for a seed, whatever the thread
+/// count. The votes objective needs trials.
 fit_result fit_metric(const fit_samples& samples, const fit_options& options);
 
 /// fit_metric, then `rounds - 1` times: every pair's blending curve and alignment recomputed

@@ -4,11 +4,29 @@
 
 const plan = window.EXPERIMENT;
 const storageKey = "motiongraph-experiment:" + plan.id;
-const state = JSON.parse(localStorage.getItem(storageKey) || "null") || { participant: "", answers: [] };
-let onBreak = false;
-
 const $ = (id) => document.getElementById(id);
-const save = () => localStorage.setItem(storageKey, JSON.stringify(state));
+const fresh = () => ({ participant: "", answers: [], onBreak: false });
+
+// Where the browser keeps no storage (blocked, private mode, full), the experiment still runs;
+// only a reload would lose the answers, and the page says so.
+function load() {
+  try {
+    const saved = JSON.parse(localStorage.getItem(storageKey) || "null");
+    if (saved && Array.isArray(saved.answers)) return saved;
+  } catch (e) {
+    $("storage-warning").hidden = false;
+  }
+  return fresh();
+}
+let state = load();
+
+function save() {
+  try {
+    localStorage.setItem(storageKey, JSON.stringify(state));
+  } catch (e) {
+    $("storage-warning").hidden = false;
+  }
+}
 
 function votesJson() {
   const trials = state.answers.map((a) => ({ shown: a.shown, chosen: a.chosen, participant: a.participant }));
@@ -67,8 +85,9 @@ class Figure {
     });
   }
 }
-Figure.bone = new THREE.CylinderBufferGeometry(0.025, 0.025, 1, 8);
-Figure.joint = new THREE.SphereBufferGeometry(0.035, 10, 8);
+// The names of three.js release 111 and of today's (its *BufferGeometry went in 144).
+Figure.bone = new THREE.CylinderGeometry(0.025, 0.025, 1, 8);
+Figure.joint = new THREE.SphereGeometry(0.035, 10, 8);
 
 // One panel per shown walk, all with the same camera: a side view framing the tallest figure.
 class Panel {
@@ -123,7 +142,13 @@ function showPicks() {
   $("confirm").disabled = picked.length !== 2;
 }
 
+// A double click is two clicks: the second, on the same walk within 0.3 s, would unpick it.
+let lastClick = { index: -1, time: 0 };
+
 function pick(index) {
+  const now = performance.now();
+  if (index === lastClick.index && now - lastClick.time < 300) return;
+  lastClick = { index: index, time: now };
   const at = picked.indexOf(index);
   if (at >= 0) picked.splice(at, 1);
   else if (picked.length < 2) picked.push(index);
@@ -138,7 +163,7 @@ function showScreen(id) {
 function render() {
   const done = state.answers.length;
   const total = plan.trials.length;
-  $("progress-fill").style.width = (100 * done) / total + "%";
+  $("progress-fill").style.width = total > 0 ? (100 * done) / total + "%" : "0";
   $("download").disabled = done === 0;
   if (!state.participant) {
     $("progress").textContent = total + " trials";
@@ -146,7 +171,7 @@ function render() {
   } else if (done >= total) {
     $("progress").textContent = "Done: " + total + " of " + total;
     showScreen("done-screen");
-  } else if (onBreak) {
+  } else if (state.onBreak) {
     $("progress").textContent = done + " of " + total + " answered";
     showScreen("break-screen");
   } else {
@@ -174,13 +199,23 @@ $("confirm").addEventListener("click", () => {
   const trial = plan.trials[state.answers.length];
   const chosen = picked.slice().sort((a, b) => a - b).map((k) => trial.shown[k]);
   state.answers.push({ shown: trial.shown, chosen: chosen, participant: state.participant });
-  save();
   const done = state.answers.length;
-  onBreak = plan.break_every > 0 && done % plan.break_every === 0 && done < plan.trials.length;
+  state.onBreak = plan.break_every > 0 && done % plan.break_every === 0 && done < plan.trials.length;
+  save();
   render();
 });
 $("continue").addEventListener("click", () => {
-  onBreak = false;
+  state.onBreak = false;
+  save();
+  render();
+});
+$("next-participant").addEventListener("click", () => {
+  if (!window.confirm("Start again for a new participant? Download this one's votes first.")) return;
+  state = fresh();
+  save();
+  shownTrial = -1;
+  $("participant").value = "";
+  $("start").disabled = true;
   render();
 });
 $("download").addEventListener("click", download);
