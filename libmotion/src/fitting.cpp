@@ -783,13 +783,13 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
             std::vector<double> train_table, test_table;
             trials_table(samples, train, train_pairs, train_table);
             trials_table(samples, test, test_pairs, test_table);
-            const fit_model train_model(samples, options,
-                                        options.objective == fit_objective::table ? train_pairs : every_pair,
-                                        train_table, train);
+            const bool table_objective = options.objective == fit_objective::table;
+            const fit_model train_model(samples, options, table_objective ? train_pairs : every_pair,
+                                        table_objective ? train_table : std::vector<double>{}, train);
             const start_result r = best_of_starts(train_model, options, std::max(10, options.starts / 20),
                                                   options.seed + fold + 1);
             const Eigen::VectorXd fold_d = predict(all_pairs, r) / r.weights.sum();
-            const double beta = best_choice_scale(chosen_trials(samples, train), fold_d);
+            const double beta = best_choice_scale(train_model.trials(), fold_d);
             log_likelihood -=
                 choice_loss(chosen_trials(samples, test), beta * fold_d) * static_cast<double>(test.size());
             const double scale = best_table_scale(picked(fold_d, train_pairs), train_table);
