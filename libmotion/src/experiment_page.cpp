@@ -12,6 +12,7 @@
 #include <motion/settings_error.hpp>
 #include <nlohmann/json.hpp>
 #include <string_view>
+#include <system_error>
 
 #include "experiment_page_files.hpp"
 
@@ -117,7 +118,11 @@ void write_experiment_page(const experiment& plan, const std::string& plan_sourc
                     {"clips", plan.clips},          {"trials", std::move(trials)},
                     {"motions", std::move(motions)}};
 
-    std::filesystem::create_directories(folder);
+    std::error_code error;
+    std::filesystem::create_directories(folder, error);
+    if (error || !std::filesystem::is_directory(folder))
+        throw input_error(folder.string(), "cannot be made a folder for the page" +
+                                               (error ? " (" + error.message() + ")" : std::string()));
     output_files outputs;
     for (const auto& [name, text] : detail::experiment_page_files)
         outputs.add(folder / name, [text = text](std::ostream& out) { out << text; });

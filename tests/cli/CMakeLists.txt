@@ -181,6 +181,8 @@ cli_test(experiment_no_three EXIT 1 NEEDS demo_plan ARGS experiment --plan ${wor
 cli_test(experiment_not_three EXIT 1 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
          --three ${work}/plan.json --out ${work}/never_page3 NO_FILE ${work}/never_page3/index.html
          STDERR "graphbuild: error: ${work}/plan.json: is not three.js (no THREE in it)")
+cli_test(experiment_out_not_a_folder EXIT 1 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
+         --out /dev/null STDERR "graphbuild: error: /dev/null: cannot be made a folder for the page (Not a directory)")
 cli_test(experiment_bad_break EXIT 2 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
          --break-every -1 --out ${work}/never_page4 STDERR_MATCHES "^graphbuild: error: --break-every: Value -1 not in range")
 cli_test(fitted_metric_scores EXIT 0 NEEDS demo_fit ARGS matrix ${demo}/walk_normal.bvh --metric ${work}/fitted.json --csv ${work}/fitted.csv
