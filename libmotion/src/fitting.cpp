@@ -8,6 +8,7 @@
 #include <motion/parallel.hpp>
 #include <motion/settings_error.hpp>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <span>
 
@@ -65,36 +66,52 @@ void sample_pair(const frame_features& a, const frame_features& b, int i, int j,
     }
 }
 
-/// F over many differences at once, with its derivatives by the measure's parameters.
+/// F over many differences at once, with its derivatives by the measure's parameters: first
+/// is s (sigmoid) or n (power), second is c (sigmoid). The arrays only grow: apply_measure fills
+/// their first x.size() values, so that blocks of different sizes in turn allocate nothing.
 struct measured {
-    Eigen::ArrayXf value, d_first, d_second;  ///< F; dF/ds and dF/dc (sigmoid) or dF/dn (power)
+    Eigen::ArrayXf value, d_first, d_second;
+    Eigen::ArrayXf d_first_first, d_first_second, d_second_second;
 };
 
-/// Fills `m` (whose arrays are reused from call to call: they are large, and allocating them
-/// anew each time costs more in page faults than the arithmetic).
-void apply_measure(const Eigen::ArrayXf& x, measure_kind kind, double first, double second, bool derivatives,
-                   measured& m) {
+/// `order` 0: F only; 1: and its first derivatives; 2: and its second ones.
+void apply_measure(const Eigen::Ref<const Eigen::ArrayXf>& x, measure_kind kind, double first, double second,
+                   int order, measured& m) {
+    const Eigen::Index n = x.size();
+    const auto head = [n](Eigen::ArrayXf& a) {
+        if (a.size() < n) a.resize(n);
+        return a.head(n);
+    };
+    auto value = head(m.value);
     switch (kind) {
         case measure_kind::square:
-            m.value = x.square();
+            value = x.square();
             break;
         case measure_kind::abs:
-            m.value = x;
+            value = x;
             break;
         case measure_kind::sigmoid: {
             const auto s = static_cast<float>(first), c = static_cast<float>(second);
-            m.value = 1.0f / (1.0f + (-s * (x - c)).exp());
-            if (derivatives) {
-                m.d_first = m.value * (1.0f - m.value) * (x - c);
-                m.d_second = -s * m.value * (1.0f - m.value);
+            value = 1.0f / (1.0f + (-s * (x - c)).exp());
+            if (order >= 1) {
+                head(m.d_first) = value * (1.0f - value) * (x - c);
+                head(m.d_second) = -s * value * (1.0f - value);
+            }
+            if (order >= 2) {  // with q = F (1 - F), dq/du = q (1 - 2F) for u = s (x - c)
+                const auto curve = value * (1.0f - value) * (1.0f - 2.0f * value);
+                head(m.d_first_first) = curve * (x - c).square();
+                head(m.d_first_second) = -s * curve * (x - c) - value * (1.0f - value);
+                head(m.d_second_second) = s * s * curve;
             }
             break;
         }
         case measure_kind::power: {
             thread_local Eigen::ArrayXf log_x;
-            log_x = x.log();  // -inf at 0, where x^n is 0
-            m.value = (static_cast<float>(first) * log_x).exp();
-            if (derivatives) m.d_first = (x > 0.0f).select(m.value * log_x, 0.0f);
+            auto logs = head(log_x);
+            logs = x.log();  // -inf at 0, where x^n is 0
+            value = (static_cast<float>(first) * logs).exp();
+            if (order >= 1) head(m.d_first) = (x > 0.0f).select(value * logs, 0.0f);
+            if (order >= 2) head(m.d_first_first) = (x > 0.0f).select(value * logs.square(), 0.0f);
             break;
         }
     }
@@ -107,15 +124,57 @@ int measure_parameters(measure_kind kind) {
 /// The six pairs of a trial, in the order of fit_samples::trial.
 constexpr std::array<std::pair<int, int>, 6> trial_pairs{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
 
+/// The choices' Hessian by D, kept as what it is made of: per trial, the softmax's covariance
+/// diag(P) - P P' over its six pairs. Its products J' H J with a few columns are made either
+/// through the dense pairs x pairs matrix or trial by trial, whichever costs less: the dense one
+/// grows with the square of the pairs (200 MB at 100 clips).
+struct choice_hessian {
+    std::span<const fit_samples::trial> trials;
+    std::vector<std::array<double, 6>> probabilities;  ///< per trial, of its six pairs
+
+    /// J' H J for a pairs x q matrix J.
+    Eigen::MatrixXd project(const Eigen::MatrixXd& j) const {
+        const double count = static_cast<double>(std::max<std::size_t>(trials.size(), 1));
+        const auto pairs = static_cast<double>(j.rows());
+        if (pairs * pairs <= static_cast<double>(trials.size()) * static_cast<double>(j.cols())) {
+            Eigen::MatrixXd h = Eigen::MatrixXd::Zero(j.rows(), j.rows());
+            for (std::size_t k = 0; k < trials.size(); ++k)
+                for (int p = 0; p < 6; ++p) {
+                    const int a = trials[k].pairs[p];
+                    h(a, a) += probabilities[k][p];
+                    for (int q = 0; q < 6; ++q)
+                        h(a, trials[k].pairs[q]) -= probabilities[k][p] * probabilities[k][q];
+                }
+            return j.transpose() * (h * j) / count;
+        }
+        // Sum over the pairs of P J_p J_p' minus, per trial, u u' with u = sum of its P_p J_p.
+        const Eigen::MatrixXd jt = j.transpose();
+        Eigen::MatrixXd u(j.cols(), static_cast<Eigen::Index>(trials.size()));
+        Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(j.rows());
+        for (std::size_t k = 0; k < trials.size(); ++k) {
+            auto column = u.col(static_cast<Eigen::Index>(k));
+            column.setZero();
+            for (int p = 0; p < 6; ++p) {
+                column += probabilities[k][p] * jt.col(trials[k].pairs[p]);
+                diagonal[trials[k].pairs[p]] += probabilities[k][p];
+            }
+        }
+        return (jt * diagonal.asDiagonal() * j - u * u.transpose()) / count;
+    }
+};
+
 /// The choice model's loss at D: the mean over the trials of -log P(chosen), with
 /// P(p) = exp(-D_p) / sum over the trial's pairs of exp(-D_q). With `gradient` and `hessian`,
 /// its first and second derivatives by D; with `slope` and `curvature`, those of the loss at
 /// beta D by beta at 1.
 double choice_loss(std::span<const fit_samples::trial> trials, const Eigen::VectorXd& d,
                    Eigen::VectorXd* gradient = nullptr, double* slope = nullptr, double* curvature = nullptr,
-                   Eigen::MatrixXd* hessian = nullptr) {
+                   choice_hessian* hessian = nullptr) {
     if (gradient) gradient->setZero(d.size());
-    if (hessian) hessian->setZero(d.size(), d.size());
+    if (hessian) {
+        hessian->trials = trials;
+        hessian->probabilities.resize(trials.size());
+    }
     const auto n = static_cast<Eigen::Index>(trials.size());
     // exp once per pair, not per trial and pair, shifted by the least D so that it cannot
     // overflow; a trial whose six all underflow is shifted by its own least.
@@ -145,11 +204,7 @@ double choice_loss(std::span<const fit_samples::trial> trials, const Eigen::Vect
             if (gradient) (*gradient)[t.pairs[p]] -= probability;
             mean += probability * value;
             square += probability * value * value;
-            if (hessian) {  // the softmax's covariance: diag(P) - P P'
-                (*hessian)(t.pairs[p], t.pairs[p]) += probability;
-                for (int q = 0; q < 6; ++q)
-                    (*hessian)(t.pairs[p], t.pairs[q]) -= probability * ep[q] * inverse;
-            }
+            if (hessian) hessian->probabilities[static_cast<std::size_t>(k)][p] = probability;
         }
         if (gradient) (*gradient)[t.pairs[t.chosen]] += 1;
         first += d[t.pairs[t.chosen]] - mean;
@@ -157,7 +212,6 @@ double choice_loss(std::span<const fit_samples::trial> trials, const Eigen::Vect
     }
     const double count = static_cast<double>(std::max<Eigen::Index>(n, 1));
     if (gradient) *gradient /= count;
-    if (hessian) *hessian /= count;
     if (slope) *slope = first / count;
     if (curvature) *curvature = second / count;
     return (chosen - shifts.sum() + totals.log().sum()) / count;
@@ -191,6 +245,20 @@ double best_choice_scale(std::span<const fit_samples::trial> trials, const Eigen
     return beta;
 }
 
+/// The pairs x columns tables of mean F over each pair's samples, and of its derivatives by the
+/// measure's parameters (named as in `measured`).
+struct measure_tables {
+    Eigen::MatrixXd value, first, second, first_first, first_second, second_second;
+};
+
+/// The sums over the steps (columns) of a block, as a product with ones: Eigen's matrix-vector
+/// kernel adds whole columns, where its row-wise sum of a column-major block does not vectorize.
+Eigen::VectorXf step_sums(const Eigen::Map<const Eigen::MatrixXf>& block) {
+    thread_local Eigen::VectorXf ones;
+    if (ones.size() < block.cols()) ones = Eigen::VectorXf::Ones(block.cols());
+    return block * ones.head(block.cols());
+}
+
 /// The fit's model: D = M(theta) w over a set of pairs, and the objective's loss at D.
 class fit_model {
   public:
@@ -211,15 +279,15 @@ class fit_model {
             throw input_error("fit",
                               "no term to fit: every chosen term has no scored point (the starting "
                               "metric weighs none of them)");
-        // Every difference of every pair and column, contiguous per (pair, column).
+        // Every difference of every pair: a columns x steps block per pair, a step's columns
+        // contiguous, so that a column's mean over the steps adds whole vectors.
         std::vector<float> all;
         for (const int pair : pairs_) {
             const auto& s = samples.pairs[pair];
-            for (const auto& [t, p] : columns_) {
-                segments_.push_back({static_cast<Eigen::Index>(all.size()), s.steps});
-                all.insert(all.end(), s.x[t].begin() + static_cast<std::ptrdiff_t>(p) * s.steps,
-                           s.x[t].begin() + static_cast<std::ptrdiff_t>(p + 1) * s.steps);
-            }
+            blocks_.push_back({static_cast<Eigen::Index>(all.size()), s.steps});
+            for (int step = 0; step < s.steps; ++step)
+                for (const auto& [t, p] : columns_)
+                    all.push_back(s.x[t][static_cast<std::size_t>(p) * s.steps + step]);
         }
         x_ = Eigen::Map<const Eigen::ArrayXf>(all.data(), static_cast<Eigen::Index>(all.size()));
         if (!target_.empty()) {
@@ -228,9 +296,9 @@ class fit_model {
             for (const double p : target_) spread_ += (p - mean) * (p - mean);
         }
         if (measure_parameters(kind_) == 0) {
-            measured f;
-            apply_measure(x_, kind_, 0, 0, false, f);
-            fixed_ = means(f.value);
+            measure_tables t;
+            fill_tables({0, 0}, 0, t);
+            fixed_ = std::move(t.value);
         }
     }
 
@@ -241,36 +309,35 @@ class fit_model {
     fit_objective objective() const { return objective_; }
     std::span<const fit_samples::trial> trials() const { return trials_; }
 
-    /// The pairs x columns matrix of mean F for the measure parameters, and its derivatives.
-    void tables(const std::array<double, 2>& theta, bool derivatives, Eigen::MatrixXd& m, Eigen::MatrixXd& d1,
-                Eigen::MatrixXd& d2) const {
+    /// The tables of mean F for the measure parameters and, to `order`, of its derivatives.
+    void tables(const std::array<double, 2>& theta, int order, measure_tables& t) const {
         if (measure_parameters(kind_) == 0) {
-            m = fixed_;
+            t.value = fixed_;
             return;
         }
-        thread_local measured f;
-        apply_measure(x_, kind_, theta[0], theta[1], derivatives, f);
-        m = means(f.value);
-        if (derivatives) {
-            d1 = means(f.d_first);
-            if (measure_parameters(kind_) == 2) d2 = means(f.d_second);
-        }
+        fill_tables(theta, order, t);
     }
 
     /// D = M(theta) w with F computed only where w > 0: most weights end at 0, and a trial of
     /// the measure's parameters needs no more.
     Eigen::VectorXd predict_at(const std::array<double, 2>& theta, const Eigen::VectorXd& w) const {
-        Eigen::VectorXd d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(pairs_.size()));
-        thread_local Eigen::ArrayXf x;
+        Eigen::VectorXd d(static_cast<Eigen::Index>(pairs_.size()));
+        std::vector<Eigen::Index> weighted;
+        for (Eigen::Index c = 0; c < columns(); ++c)
+            if (w[c] > 0) weighted.push_back(c);
+        const auto k = static_cast<Eigen::Index>(weighted.size());
+        const Eigen::VectorXd weights = w(weighted);
         thread_local measured f;
-        for (int c = 0; c < columns(); ++c) {
-            if (!(w[c] > 0)) continue;
-            for (Eigen::Index r = 0; r < d.size(); ++r) {
-                const auto [begin, steps] = segments_[static_cast<std::size_t>(r) * columns() + c];
-                x = x_.segment(begin, steps);
-                apply_measure(x, kind_, theta[0], theta[1], false, f);
-                d[r] += w[c] * static_cast<double>(f.value.sum()) / steps;
-            }
+        thread_local Eigen::ArrayXf x;
+        for (Eigen::Index r = 0; r < d.size(); ++r) {
+            const auto [begin, steps] = blocks_[static_cast<std::size_t>(r)];
+            if (x.size() < k * steps) x.resize(k * steps);
+            Eigen::Map<Eigen::MatrixXf> picked(x.data(), k, steps);
+            picked =
+                Eigen::Map<const Eigen::MatrixXf>(x_.data() + begin, columns(), steps)(weighted, Eigen::all);
+            apply_measure(x.head(k * steps), kind_, theta[0], theta[1], 0, f);
+            const Eigen::Map<const Eigen::MatrixXf> values(f.value.data(), k, steps);
+            d[r] = weights.dot(step_sums(values).cast<double>()) / steps;
         }
         return d;
     }
@@ -299,23 +366,45 @@ class fit_model {
     }
 
   private:
-    /// Each pair's values are a steps x columns block, column-major: its column means are a row of
-    /// the table.
-    Eigen::MatrixXd means(const Eigen::ArrayXf& values) const {
-        Eigen::MatrixXd out(static_cast<Eigen::Index>(pairs_.size()), columns());
-        for (Eigen::Index r = 0; r < out.rows(); ++r) {
-            const auto [begin, steps] = segments_[static_cast<std::size_t>(r) * columns()];
-            const Eigen::Map<const Eigen::MatrixXf> block(values.data() + begin, steps, columns());
-            out.row(r) = block.colwise().sum().cast<double>() / steps;
+    /// F pair by pair: the means over the steps of each pair's block are a row of the tables; a block's F
+    /// stays in the cache, where F of every pair at once would go through memory several times.
+    void fill_tables(const std::array<double, 2>& theta, int order, measure_tables& t) const {
+        const auto rows = static_cast<Eigen::Index>(pairs_.size());
+        const bool two = measure_parameters(kind_) == 2;
+        const auto shape = [&](Eigen::MatrixXd& table, bool wanted) {
+            if (wanted) table.resize(rows, columns());
+        };
+        shape(t.value, true);
+        shape(t.first, order >= 1);
+        shape(t.second, order >= 1 && two);
+        shape(t.first_first, order >= 2);
+        shape(t.first_second, order >= 2 && two);
+        shape(t.second_second, order >= 2 && two);
+        thread_local measured f;
+        for (Eigen::Index r = 0; r < rows; ++r) {
+            const auto [begin, steps] = blocks_[static_cast<std::size_t>(r)];
+            apply_measure(x_.segment(begin, static_cast<Eigen::Index>(steps) * columns()), kind_, theta[0],
+                          theta[1], order, f);
+            const auto mean = [&](const Eigen::ArrayXf& values, Eigen::MatrixXd& table) {
+                const Eigen::Map<const Eigen::MatrixXf> block(values.data(), columns(), steps);
+                table.row(r) = step_sums(block).cast<double>().transpose() / steps;
+            };
+            mean(f.value, t.value);
+            if (order >= 1) mean(f.d_first, t.first);
+            if (order >= 1 && two) mean(f.d_second, t.second);
+            if (order >= 2) mean(f.d_first_first, t.first_first);
+            if (order >= 2 && two) {
+                mean(f.d_first_second, t.first_second);
+                mean(f.d_second_second, t.second_second);
+            }
         }
-        return out;
     }
 
     fit_objective objective_;
     std::vector<int> pairs_;
     measure_kind kind_;
-    std::vector<std::pair<int, int>> columns_;  ///< (term, index into the term's points)
-    std::vector<std::pair<Eigen::Index, int>> segments_;
+    std::vector<std::pair<int, int>> columns_;          ///< (term, index into the term's points)
+    std::vector<std::pair<Eigen::Index, int>> blocks_;  ///< per pair: where in x_, and its steps
     Eigen::ArrayXf x_;
     std::vector<double> target_;
     std::vector<fit_samples::trial> trials_;
@@ -379,105 +468,152 @@ double descend_table_weights(const fit_model& model, const Eigen::MatrixXd& m, E
     return loss;
 }
 
-/// The same for the votes objective, which is convex in D = m w, by projected Newton steps
-/// (Bertsekas): weights near 0 that the gradient pushes down are held at 0, the others take the
-/// step of the loss's Hessian m' H m (H the choices' by D), damped (Levenberg-Marquardt) until the
-/// loss falls: the columns of m can be nearly alike, and an undamped step along a flat direction
-/// would be cut short by the bounds. The weights' scale is the choice model's 1 / tau.
-double descend_choice_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::VectorXd& weights,
-                              int iterations) {
-    Eigen::VectorXd gradient;
+/// The votes' loss's Newton system at (w, x) over the free weights and the moving measure
+/// parameters x = (log first, second). Free are the weights above eps and those at 0 that the
+/// gradient pulls up (Bertsekas's eps-active set); the others are held at 0.
+struct votes_newton {
+    std::vector<Eigen::Index> free;
+    Eigen::VectorXd gradient;  ///< by the free weights, then by the moving parameters
     Eigen::MatrixXd hessian;
-    double loss = choice_loss(model.trials(), m * weights, &gradient, nullptr, nullptr, &hessian);
+};
+
+/// The system at r for the tables t at r.theta, with the choices' gradient and Hessian by D there.
+/// The Hessian is J' H J (J = dD / d(w, x)) plus the choices' gradient times D's own second
+/// derivatives, which are not 0 in x (d/d log first is first d/d first). The loss is not convex
+/// in x, so the matrix need not be positive definite.
+votes_newton newton_system(const measure_tables& t, const start_result& r, int moving,
+                           const Eigen::VectorXd& by_d, const choice_hessian& hessian) {
+    votes_newton system;
+    const Eigen::VectorXd g = t.value.transpose() * by_d;
+    const Eigen::VectorXd& w = r.weights;
+    const double eps = std::min(1e-3 * w.maxCoeff(), (w - (w - g).cwiseMax(0.0)).norm());
+    for (Eigen::Index k = 0; k < w.size(); ++k)
+        if (w[k] > eps || g[k] < 0) system.free.push_back(k);
+    const auto f = static_cast<Eigen::Index>(system.free.size());
+    const double first = r.theta[0];
+    Eigen::MatrixXd j(t.value.rows(), f + moving);
+    j.leftCols(f) = t.value(Eigen::all, system.free);
+    if (moving >= 1) j.col(f) = first * (t.first * w);
+    if (moving == 2) j.col(f + 1) = t.second * w;
+    system.gradient = j.transpose() * by_d;
+    Eigen::MatrixXd& h = system.hessian;
+    h = hessian.project(j);
+    if (moving >= 1) {
+        const Eigen::VectorXd cross = first * (t.first.transpose() * by_d);
+        h.col(f).head(f) += cross(system.free);
+        h(f, f) += system.gradient[f] + first * first * by_d.dot(t.first_first * w);
+    }
+    if (moving == 2) {
+        const Eigen::VectorXd cross = t.second.transpose() * by_d;
+        h.col(f + 1).head(f) += cross(system.free);
+        h(f, f + 1) += first * by_d.dot(t.first_second * w);
+        h(f + 1, f + 1) += by_d.dot(t.second_second * w);
+    }
+    Eigen::MatrixXd symmetric = h.selfadjointView<Eigen::Upper>();  // the cross terms were added above
+    h = std::move(symmetric);
+    return system;
+}
+
+/// The step of the damped system from the free weights `w` (then the parameters), with the weights
+/// it would take below 0 set to 0 and the step solved again for the rest: clipping them alone
+/// would leave the others' step fitted to a move that did not happen. Empty where the damped
+/// matrix is not positive definite.
+std::optional<Eigen::VectorXd> projected_step(const Eigen::MatrixXd& damped, const Eigen::VectorXd& gradient,
+                                              const Eigen::VectorXd& w) {
+    const Eigen::Index f = w.size();
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(gradient.size());
+    std::vector<Eigen::Index> keep(static_cast<std::size_t>(gradient.size())), zeroed;
+    std::iota(keep.begin(), keep.end(), Eigen::Index{0});
+    while (!keep.empty()) {
+        Eigen::VectorXd rhs = -gradient(keep);
+        for (const Eigen::Index z : zeroed) rhs += damped(keep, z) * w[z];
+        const Eigen::LDLT<Eigen::MatrixXd> solver(damped(keep, keep));
+        if (solver.info() != Eigen::Success || !solver.isPositive()) return std::nullopt;
+        const Eigen::VectorXd solved = solver.solve(rhs);
+        step(keep) = solved;
+        std::vector<Eigen::Index> still;
+        for (const Eigen::Index k : keep)
+            if (k < f && w[k] + step[k] < 0) {
+                zeroed.push_back(k);
+                step[k] = -w[k];
+            } else {
+                still.push_back(k);
+            }
+        if (still.size() == keep.size()) break;
+        keep = std::move(still);
+    }
+    return step;
+}
+
+/// The votes objective by projected Newton steps (Bertsekas) on the weights and, with `moving`
+/// > 0, the measure's parameters with them: a change of F moves every pair's D, and only the
+/// weights moving with it lower the loss, so a step of the parameters at fixed weights would be
+/// cut to almost nothing. The steps are damped (Levenberg-Marquardt) until the loss falls: the
+/// columns of the tables can be nearly alike, and the loss is not convex in the parameters.
+/// The weights' scale is the choice model's 1 / tau. `t` holds the tables at r.theta (to the
+/// second order when the parameters move) and ends at the result's.
+void descend_votes(const fit_model& model, measure_kind kind, int moving, int iterations, start_result& r,
+                   measure_tables& t) {
+    Eigen::VectorXd by_d;
+    choice_hessian hessian;
+    r.loss = choice_loss(model.trials(), t.value * r.weights, &by_d, nullptr, nullptr, &hessian);
     double damping = 1e-6;
     for (int it = 0; it < iterations; ++it) {
-        const Eigen::VectorXd g = m.transpose() * gradient;
-        const double eps =
-            std::min(1e-3 * weights.maxCoeff(), (weights - (weights - g).cwiseMax(0.0)).norm());
-        std::vector<Eigen::Index> free;
-        for (Eigen::Index k = 0; k < weights.size(); ++k)
-            if (weights[k] > eps || g[k] < 0) free.push_back(k);
-        if (free.empty()) break;
-        const auto f = static_cast<Eigen::Index>(free.size());
-        // The Hessian of the free weights only: most weights end held at 0.
-        Eigen::MatrixXd mf(m.rows(), f);
-        Eigen::VectorXd gf(f);
-        for (Eigen::Index r = 0; r < f; ++r) {
-            mf.col(r) = m.col(free[r]);
-            gf[r] = g[free[r]];
-        }
-        const Eigen::MatrixXd hf = mf.transpose() * (hessian * mf);
-        const Eigen::VectorXd diagonal = hf.diagonal().cwiseMax(1e-12 * hf.diagonal().maxCoeff() + 1e-300);
-        const double before = loss;
+        const votes_newton system = newton_system(t, r, moving, by_d, hessian);
+        const auto f = static_cast<Eigen::Index>(system.free.size());
+        const Eigen::VectorXd diagonal = system.hessian.diagonal().cwiseAbs().cwiseMax(
+            1e-12 * system.hessian.diagonal().cwiseAbs().maxCoeff() + 1e-300);
+        const Eigen::VectorXd free_weights = r.weights(system.free);
+        const double before = r.loss;
         bool moved = false;
-        for (int tries = 0; tries < 12 && !moved; ++tries, damping *= 10) {
-            Eigen::MatrixXd damped = hf;
+        for (int tries = 0; tries < 16 && !moved; ++tries, damping *= 10) {
+            Eigen::MatrixXd damped = system.hessian;
             damped.diagonal() += damping * diagonal;
-            const Eigen::VectorXd step = damped.ldlt().solve(-gf);
-            // At the minimum to rounding no step lowers the loss: stop before trying.
-            if (!(-gf.dot(step) > 1e-10 * loss)) break;
-            Eigen::VectorXd w = weights;
-            for (Eigen::Index k = 0; k < w.size(); ++k)
-                if (weights[k] <= eps && g[k] >= 0) w[k] = 0;
-            for (Eigen::Index r = 0; r < f; ++r) w[free[r]] = std::max(w[free[r]] + step[r], 0.0);
+            const auto step = projected_step(damped, system.gradient, free_weights);
+            if (!step) continue;
+            // A step that the quadratic model says lowers the loss by less than 1e-6 of it: the
+            // minimum, to the tolerance below. One that does not lower it (the weights set to 0
+            // moved too): damp more.
+            const double predicted = -system.gradient.dot(*step);
+            if (!(predicted > 0)) continue;
+            if (predicted < 1e-6 * r.loss) break;
+            Eigen::VectorXd w = Eigen::VectorXd::Zero(r.weights.size());
+            w(system.free) = (free_weights + step->head(f)).cwiseMax(0.0);
             if (!(w.sum() > 0)) continue;
-            Eigen::VectorXd trial_gradient;
-            Eigen::MatrixXd trial_hessian;
-            const double l =
-                choice_loss(model.trials(), m * w, &trial_gradient, nullptr, nullptr, &trial_hessian);
-            if (l < loss) {
-                weights = w;
-                loss = l;
-                gradient = std::move(trial_gradient);
-                hessian = std::move(trial_hessian);
+            std::array<double, 2> theta = r.theta;
+            // At most a factor e^2 on first per step: its Newton step can be far off where F saturates.
+            if (moving >= 1) theta[0] *= std::exp(std::clamp((*step)[f], -2.0, 2.0));
+            if (moving == 2) theta[1] += (*step)[f + 1];
+            clamp_theta(kind, theta);
+            // The derivatives only where the step is taken: a rejected try needs the loss alone.
+            if (model.loss(moving > 0 ? model.predict_at(theta, w) : t.value * w) < r.loss) {
+                r.weights = w;
+                r.theta = theta;
+                if (moving > 0) model.tables(r.theta, 2, t);
+                r.loss = choice_loss(model.trials(), t.value * r.weights, &by_d, nullptr, nullptr, &hessian);
                 moved = true;
             }
         }
         damping = std::max(damping / 100, 1e-9);
         // To 1e-6: finer changes of the log-likelihood per trial mean nothing with noisy votes.
-        if (!moved || before - loss <= 1e-6 * std::max(before, 1e-12)) break;
+        if (!moved || before - r.loss <= 1e-6 * std::max(before, 1e-12)) break;
     }
-    return loss;
 }
 
-double descend_weights(const fit_model& model, const Eigen::MatrixXd& m, Eigen::VectorXd& weights,
-                       int iterations) {
-    return model.objective() == fit_objective::votes ? descend_choice_weights(model, m, weights, iterations)
-                                                     : descend_table_weights(model, m, weights, iterations);
-}
-
-/// One random start, descended to a minimum. The weights are descended fully for the current
-/// measure parameters (cheap), then the parameters take one gradient step with a backtracking
-/// line search (each trial recomputes F over the samples of the weighted points, the costly
-/// part), until neither improves. s and n move in log space, where their scales are alike.
-start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64& random, int iterations) {
-    start_result r;
-    r.weights.resize(model.columns());
-    for (auto& w : r.weights) w = detail::uniform(random, 0, 1);
-    r.weights /= r.weights.sum();
-    if (kind == measure_kind::sigmoid)
-        r.theta = {detail::uniform(random, 1, 30), detail::uniform(random, 0, 1)};
-    if (kind == measure_kind::power) r.theta = {detail::uniform(random, 0.1, 2), 0};
+/// The table objective's measure parameters: one gradient step with a backtracking line search
+/// (each trial recomputes F over the samples of the weighted points, the costly part), the
+/// weights descended fully after each, until neither improves. s and n move in log space, where
+/// their scales are alike.
+void descend_parameters(const fit_model& model, measure_kind kind, int iterations, start_result& r,
+                        measure_tables& t) {
     const int parameters = measure_parameters(kind);
-    Eigen::MatrixXd m, d1, d2;
-    model.tables(r.theta, parameters > 0, m, d1, d2);
-    // The votes' loss depends on D's scale: start where D averages 1.
-    if (model.objective() == fit_objective::votes) {
-        const double mean = (m * r.weights).mean();
-        if (mean > 0) r.weights /= mean;
-    }
-    // With no measure parameters this is the whole descent, and each step is cheap: go further.
-    r.loss = descend_weights(model, m, r.weights, parameters == 0 ? 10 * iterations : iterations);
-    // Between the measure's steps, Newton's steps on the votes' weights need not go all the way:
-    // two keep up with the parameters, and the last descent goes to the end.
-    const bool newton = model.objective() == fit_objective::votes;
     double step = 0.1;
-    for (int outer = 0; parameters > 0 && outer < iterations / 10; ++outer) {
+    for (int outer = 0; outer < iterations / 10; ++outer) {
         const double before = r.loss;
-        const Eigen::VectorXd residual = model.loss_gradient(m * r.weights);
+        const Eigen::VectorXd residual = model.loss_gradient(t.value * r.weights);
         // d loss / d log(first) = first * d loss / d first.
-        const std::array<double, 2> g{r.theta[0] * residual.dot(d1 * r.weights),
-                                      parameters == 2 ? residual.dot(d2 * r.weights) : 0.0};
+        const std::array<double, 2> g{r.theta[0] * residual.dot(t.first * r.weights),
+                                      parameters == 2 ? residual.dot(t.second * r.weights) : 0.0};
         const double norm = std::hypot(g[0], g[1]);
         if (norm == 0) break;
         bool moved = false;
@@ -488,8 +624,8 @@ start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64&
             const double l = model.loss(model.predict_at(theta, r.weights));
             if (l < r.loss) {
                 r.theta = theta;
-                model.tables(r.theta, true, m, d1, d2);
-                r.loss = descend_weights(model, m, r.weights, newton ? 2 : iterations);
+                model.tables(r.theta, 1, t);
+                r.loss = descend_table_weights(model, t.value, r.weights, iterations);
                 step *= 2;
                 moved = true;
                 break;
@@ -497,7 +633,38 @@ start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64&
         }
         if (!moved || before - r.loss <= 1e-6 * std::max(before, 1e-12)) break;  // a minimum, to 1e-6
     }
-    if (newton && parameters > 0) r.loss = descend_weights(model, m, r.weights, iterations);
+}
+
+/// One random start, descended to a minimum: the weights fully for the start's measure
+/// parameters (cheap: the tables stay), then the parameters with them.
+start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64& random, int iterations) {
+    start_result r;
+    r.weights.resize(model.columns());
+    for (auto& w : r.weights) w = detail::uniform(random, 0, 1);
+    r.weights /= r.weights.sum();
+    if (kind == measure_kind::sigmoid)
+        r.theta = {detail::uniform(random, 1, 30), detail::uniform(random, 0, 1)};
+    if (kind == measure_kind::power) r.theta = {detail::uniform(random, 0.1, 2), 0};
+    const int parameters = measure_parameters(kind);
+    const bool votes = model.objective() == fit_objective::votes;
+    measure_tables t;
+    model.tables(r.theta, parameters == 0 ? 0 : votes ? 2 : 1, t);
+    // The votes' loss depends on D's scale: start where D averages 1.
+    if (votes) {
+        const double mean = (t.value * r.weights).mean();
+        if (mean > 0) r.weights /= mean;
+    }
+    // With no measure parameters this is the whole descent, and each step is cheap: go further.
+    const int fixed_iterations = parameters == 0 ? 10 * iterations : iterations;
+    if (votes) {
+        descend_votes(model, kind, 0, fixed_iterations, r, t);
+        // Each step with the parameters recomputes F: a fifth of the steps, which the starts
+        // that reach the best minima need (10 to 60); the others crawl where F saturates.
+        if (parameters > 0) descend_votes(model, kind, parameters, iterations / 5, r, t);
+    } else {
+        r.loss = descend_table_weights(model, t.value, r.weights, fixed_iterations);
+        if (parameters > 0) descend_parameters(model, kind, iterations, r, t);
+    }
     return r;
 }
 
@@ -514,9 +681,9 @@ start_result best_of_starts(const fit_model& model, const fit_options& options, 
 }
 
 Eigen::VectorXd predict(const fit_model& model, const start_result& r) {
-    Eigen::MatrixXd m, d1, d2;
-    model.tables(r.theta, false, m, d1, d2);
-    return m * r.weights;
+    measure_tables t;
+    model.tables(r.theta, 0, t);
+    return t.value * r.weights;
 }
 
 std::vector<double> ranks(const std::vector<double>& x) {
@@ -830,6 +997,8 @@ std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, con
         // The curves move the minimum a little, not to another valley: later rounds need fewer starts.
         fit_options round_options = options;
         if (round > 0) round_options.starts = std::max(10, options.starts / 10);
+        // Only the last round's fit is used, and judged on held-out trials.
+        if (round + 1 < rounds) round_options.folds = 0;
         results.push_back(fit_metric(samples, round_options));
         if (round + 1 < rounds) curves = features_under(results.back().fitted);
     }

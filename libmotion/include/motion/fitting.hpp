@@ -103,7 +103,7 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options);
 /// fit_metric, then `rounds - 1` times: every pair's blending curve and alignment recomputed
 /// under the last round's fitted metric (the points sampled stay those of `base`), and fitted
 /// again with a tenth of the starts (at least 10). The clips are the votes', in their order. One
-/// result per round.
+/// result per round; only the last is cross-validated (the others' held-out measures are NaN).
 std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, const experiment& votes,
                                              const metric& base, const fit_options& options, int rounds);
 
