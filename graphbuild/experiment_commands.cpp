@@ -241,7 +241,7 @@ void add_fit_command(CLI::App& app) {
                     {"pairs", pairs},
                     {"trials", votes.trials.size()},
                     {"fits", json::array()}};
-        std::optional<motion::fit_result> best;
+        std::vector<motion::fit_result> fits;
         for (const motion::measure_kind kind : measures) {
             fit.kind = kind;
             const auto rounds = motion::fit_metric_in_rounds(clips, votes, base, fit, opts->rounds);
@@ -257,16 +257,13 @@ void add_fit_command(CLI::App& app) {
                      {"spearman", round.spearman},
                      {"cv_log_likelihood", optional_number(round.cv_log_likelihood)}});
             report["fits"].push_back(std::move(fit_report));
-            // The best is judged on held-out trials when there are folds, else on the fit itself.
-            const auto judged = [&](const motion::fit_result& x) {
-                return std::isfinite(x.cv_log_likelihood) ? -x.cv_log_likelihood : x.loss;
-            };
-            if (!best || judged(r) < judged(*best)) best = r;
+            fits.push_back(r);
         }
-        report["best"] = json::parse(motion::metric_to_json(best->fitted));
+        const motion::fit_result& best = fits[motion::choose_fit(fits)];
+        report["best"] = json::parse(motion::metric_to_json(best.fitted));
         motion::output_files outputs;
         outputs.add(opts->out,
-                    [&](std::ostream& out) { out << motion::metric_to_json(best->fitted) << "\n"; });
+                    [&](std::ostream& out) { out << motion::metric_to_json(best.fitted) << "\n"; });
         if (!opts->report.empty())
             outputs.add(opts->report, [&](std::ostream& out) { out << report.dump(2) << "\n"; });
         outputs.commit();

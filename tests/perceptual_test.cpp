@@ -122,6 +122,45 @@ TEST_CASE("a simulated participant with no noise picks the closest pair shown", 
     }
 }
 
+TEST_CASE("of fits whose held-out likelihoods are within one standard error, the simplest measure is used",
+          "[fitting]") {
+    // Per trial held-out log-likelihoods: square's are sigmoid's minus 0.01, plus or minus 0.2 in
+    // turn (a standard error of the mean difference of 0.2 / sqrt(n - 1)); power's are 0.05 below
+    // sigmoid's, always.
+    std::mt19937_64 random(3);
+    std::normal_distribution<double> noise(0, 0.2);
+    const auto fit = [](motion::measure_kind kind, std::vector<double> trials) {
+        motion::fit_result f;
+        f.kind = kind;
+        f.cv_trials = std::move(trials);
+        double sum = 0;
+        for (const double x : f.cv_trials) sum += x;
+        f.cv_log_likelihood = sum / static_cast<double>(f.cv_trials.size());
+        return f;
+    };
+    for (const int n : {100, 100000}) {
+        std::vector<double> sigmoid, square, power;
+        for (int t = 0; t < n; ++t) {
+            sigmoid.push_back(-0.5 + noise(random));
+            square.push_back(sigmoid.back() - 0.01 + (t % 2 == 0 ? 0.2 : -0.2));
+            power.push_back(sigmoid.back() - 0.05);
+        }
+        const std::vector<motion::fit_result> fits{fit(motion::measure_kind::sigmoid, sigmoid),
+                                                   fit(motion::measure_kind::power, power),
+                                                   fit(motion::measure_kind::square, square)};
+        INFO(n << " trials");
+        // 100 trials: an error of 0.02 hides square's 0.01, and square has no parameter. 100 000:
+        // an error of 0.0006 does not, and sigmoid is better than power beyond it.
+        CHECK(motion::choose_fit(fits) == (n == 100 ? 2u : 0u));
+    }
+    // Without held-out measures, the lowest loss.
+    std::vector<motion::fit_result> fits(2);
+    fits[0].loss = 0.2;
+    fits[1].loss = 0.1;
+    CHECK(motion::choose_fit(fits) == 1);
+    CHECK_THROWS_AS(motion::choose_fit({}), motion::input_error);
+}
+
 TEST_CASE("correlations", "[fitting]") {
     CHECK(motion::pearson_correlation({1, 2, 3, 4}, {2, 4, 6, 8}) == Approx(1));
     CHECK(motion::spearman_correlation({1, 2, 3, 4}, {1, 8, 27, 64}) == Approx(1));

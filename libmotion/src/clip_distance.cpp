@@ -6,10 +6,16 @@
 
 namespace motion {
 
+bool periods_comparable(const gait_period& a, const gait_period& b, int slope_limit) {
+    const int longer = std::max(a.period_frames, b.period_frames);
+    const int shorter = std::min(a.period_frames, b.period_frames);
+    return longer - 1 <= slope_limit * shorter;
+}
+
 clip_comparison compare_periods(const frame_features& a, const gait_period& period_a, const frame_features& b,
                                 const gait_period& period_b, int slope_limit) {
     const int rows = period_a.period_frames, cols = period_b.period_frames;
-    if (std::max(rows, cols) - 1 > slope_limit * std::min(rows, cols))
+    if (!periods_comparable(period_a, period_b, slope_limit))
         throw input_error(b.name, "its period (" + std::to_string(cols) + " frames) is too unlike " + a.name +
                                       "'s (" + std::to_string(rows) +
                                       ") for a blending curve with slope limit " +
@@ -44,11 +50,18 @@ clip_comparison compare_clips(const frame_features& a, const frame_features& b, 
     return compare_periods(a, find_period(a), b, find_period(b), slope_limit);
 }
 
-Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads, int slope_limit) {
+Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads, int slope_limit,
+                                    std::span<const gait_period> given) {
     const auto n = static_cast<int>(clips.size());
     for (const auto& c : clips) check_comparable(clips.front(), c);
-    std::vector<gait_period> periods(n);
-    parallel_for(n, threads, [&](std::size_t k) { periods[k] = find_period(clips[k]); });
+    if (!given.empty() && given.size() != clips.size())
+        throw input_error("distances",
+                          std::to_string(given.size()) + " periods for " + std::to_string(n) + " clips");
+    std::vector<gait_period> periods(given.begin(), given.end());
+    if (given.empty()) {
+        periods.resize(static_cast<std::size_t>(n));
+        parallel_for(n, threads, [&](std::size_t k) { periods[k] = find_period(clips[k]); });
+    }
     std::vector<std::pair<int, int>> pairs;
     for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b) pairs.emplace_back(a, b);

@@ -635,16 +635,22 @@ void descend_parameters(const fit_model& model, measure_kind kind, int iteration
     }
 }
 
-/// One random start, descended to a minimum: the weights fully for the start's measure
-/// parameters (cheap: the tables stay), then the parameters with them.
-start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64& random, int iterations) {
+/// A random start: weights uniform in [0, 1], sigmoid s in [1, 30] and c in [0, 1], power n in
+/// [0.1, 2].
+start_result random_start(const fit_model& model, measure_kind kind, std::mt19937_64& random) {
     start_result r;
     r.weights.resize(model.columns());
     for (auto& w : r.weights) w = detail::uniform(random, 0, 1);
-    r.weights /= r.weights.sum();
     if (kind == measure_kind::sigmoid)
         r.theta = {detail::uniform(random, 1, 30), detail::uniform(random, 0, 1)};
     if (kind == measure_kind::power) r.theta = {detail::uniform(random, 0.1, 2), 0};
+    return r;
+}
+
+/// A start descended to a minimum: the weights fully for the start's measure parameters (cheap:
+/// the tables stay), then the parameters with them.
+start_result descend(const fit_model& model, measure_kind kind, start_result r, int iterations) {
+    r.weights /= r.weights.sum();
     const int parameters = measure_parameters(kind);
     const bool votes = model.objective() == fit_objective::votes;
     measure_tables t;
@@ -668,16 +674,32 @@ start_result descend(const fit_model& model, measure_kind kind, std::mt19937_64&
     return r;
 }
 
-/// The best of `starts` descents; start n draws from its own generator, so threads do not matter.
+/// The best of `starts` random descents and, with `warm`, one from it; random start n draws from
+/// its own generator, so threads do not matter.
 start_result best_of_starts(const fit_model& model, const fit_options& options, int starts,
-                            std::uint64_t seed) {
-    std::vector<start_result> results(static_cast<std::size_t>(starts));
+                            std::uint64_t seed, const std::optional<start_result>& warm = std::nullopt) {
+    std::vector<start_result> results(static_cast<std::size_t>(starts) + (warm ? 1 : 0));
     parallel_for(results.size(), options.threads, [&](std::size_t n) {
         std::mt19937_64 random(seed * 0x9E3779B97F4A7C15ull + n);
-        results[n] = descend(model, options.kind, random, options.iterations);
+        const bool from_warm = n == static_cast<std::size_t>(starts);
+        results[n] =
+            descend(model, options.kind, from_warm ? *warm : random_start(model, options.kind, random),
+                    options.iterations);
     });
     return *std::min_element(results.begin(), results.end(),
                              [](const auto& x, const auto& y) { return x.loss < y.loss; });
+}
+
+/// A fit's weights and measure parameters as a start for the model of the same terms.
+start_result start_from(const fit_result& fit) {
+    start_result r;
+    std::vector<double> weights;
+    for (const auto& term : fit.weights)
+        for (const auto& [name, weight] : term) weights.push_back(weight);
+    r.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), static_cast<Eigen::Index>(weights.size()));
+    if (fit.kind == measure_kind::sigmoid) r.theta = {fit.fitted.measure.s, fit.fitted.measure.c};
+    if (fit.kind == measure_kind::power) r.theta = {fit.fitted.measure.n, 0};
+    return r;
 }
 
 Eigen::VectorXd predict(const fit_model& model, const start_result& r) {
@@ -720,6 +742,45 @@ double spearman_correlation(const std::vector<double>& x, const std::vector<doub
     return pearson_correlation(ranks(x), ranks(y));
 }
 
+namespace {
+
+/// Each clip's period under the metric of `preferred`, unless two of them are too unlike for a
+/// blending curve, then under that of `fallback` (the same clips): a fitted metric that weighs
+/// one side more can find a whole stride in one walk and a step in the next.
+std::vector<gait_period> comparable_periods(std::span<const frame_features> preferred,
+                                            std::span<const frame_features> fallback, int threads) {
+    const auto periods_of = [&](std::span<const frame_features> clips) {
+        std::vector<gait_period> periods(clips.size());
+        parallel_for(clips.size(), threads, [&](std::size_t k) { periods[k] = find_period(clips[k]); });
+        return periods;
+    };
+    std::vector<gait_period> periods = periods_of(preferred);
+    for (const auto& a : periods)
+        for (const auto& b : periods)
+            if (!periods_comparable(a, b)) return periods_of(fallback);
+    return periods;
+}
+
+}  // namespace
+
+namespace {
+
+/// The samples of the pairs that have a distance in `table` (whose clips are the samples'), with
+/// its distances, and no trials.
+fit_samples samples_of_table(const fit_samples& all, const distance_table& table) {
+    fit_samples some = all;
+    some.pairs.clear();
+    some.trials.clear();
+    for (const auto& pair : all.pairs)
+        if (std::isfinite(table.distance(pair.a, pair.b))) {
+            some.pairs.push_back(pair);
+            some.pairs.back().target = table.distance(pair.a, pair.b);
+        }
+    return some;
+}
+
+}  // namespace
+
 fit_samples sample_for_fit(const std::vector<frame_features>& clips, const distance_table& table, int threads,
                            std::span<const frame_features> curves) {
     if (clips.size() != table.clips.size() || clips.empty())
@@ -747,9 +808,7 @@ fit_samples sample_for_fit(const std::vector<frame_features>& clips, const dista
     if (samples.pairs.size() < 3)
         throw input_error("fit", "the table has fewer than 3 pairs with a distance");
 
-    std::vector<gait_period> periods(n);
-    parallel_for(static_cast<std::size_t>(n), threads,
-                 [&](std::size_t k) { periods[k] = find_period(curves[k]); });
+    const std::vector<gait_period> periods = comparable_periods(curves, clips, threads);
     parallel_for(samples.pairs.size(), threads, [&](std::size_t k) {
         auto& pair = samples.pairs[k];
         const auto comparison =
@@ -816,12 +875,12 @@ void attach_trials(fit_samples& samples, const experiment& votes) {
 
 namespace {
 
-/// The pairs shown in some of the trials and 1 - chosen / shown of each: the table of those trials.
-void trials_table(const fit_samples& samples, const std::vector<int>& trials, std::vector<int>& pairs,
+/// The pairs shown in some of the trials and 1 - chosen / shown of each: the table of those
+/// trials, over `pair_count` pairs.
+void trials_table(std::span<const fit_samples::trial> trials, std::size_t pair_count, std::vector<int>& pairs,
                   std::vector<double>& distances) {
-    std::vector<int> shown(samples.pairs.size(), 0), chosen(samples.pairs.size(), 0);
-    for (const int t : trials) {
-        const auto& trial = samples.trials[t];
+    std::vector<int> shown(pair_count, 0), chosen(pair_count, 0);
+    for (const auto& trial : trials) {
         for (const int p : trial.pairs) ++shown[p];
         ++chosen[trial.pairs[trial.chosen]];
     }
@@ -850,6 +909,73 @@ double best_table_scale(const std::vector<double>& d, const std::vector<double>&
     return dd > 0 ? pd / dd : 0;
 }
 
+/// k folds of n trials: a seeded shuffle, then every k-th trial to one fold. Per fold, the
+/// training and the held-out trials' indices.
+std::vector<std::pair<std::vector<int>, std::vector<int>>> trial_folds(int n, int folds, std::uint64_t seed) {
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937_64 shuffle(seed);
+    for (std::size_t k = order.size() - 1; k > 0; --k) std::swap(order[k], order[shuffle() % (k + 1)]);
+    std::vector<std::pair<std::vector<int>, std::vector<int>>> out(static_cast<std::size_t>(folds));
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        auto& [train, test] = out[k % static_cast<std::size_t>(folds)];
+        test.push_back(order[k]);
+        for (int other = 0; other < folds; ++other)
+            if (other != static_cast<int>(k % static_cast<std::size_t>(folds)))
+                out[static_cast<std::size_t>(other)].first.push_back(order[k]);
+    }
+    return out;
+}
+
+/// The held-out measures of fit_result, added up fold by fold: a fold's D for every pair is
+/// scored on its held-out trials, with the choice model's scale and the table's fitted on its
+/// training trials.
+class held_out_scores {
+  public:
+    held_out_scores(std::size_t pair_count, std::size_t trial_count)
+        : pair_count_(pair_count), per_trial_(trial_count, std::numeric_limits<double>::quiet_NaN()) {}
+
+    /// `test_indices`: the held-out trials' places among all trials.
+    void add(std::span<const fit_samples::trial> train, std::span<const fit_samples::trial> test,
+             const std::vector<int>& test_indices, const Eigen::VectorXd& d) {
+        const double beta = best_choice_scale(train, d);
+        for (std::size_t k = 0; k < test.size(); ++k)
+            per_trial_[static_cast<std::size_t>(test_indices[k])] =
+                -choice_loss(test.subspan(k, 1), beta * d);
+        std::vector<int> train_pairs, test_pairs;
+        std::vector<double> train_table, test_table;
+        trials_table(train, pair_count_, train_pairs, train_table);
+        trials_table(test, pair_count_, test_pairs, test_table);
+        const double scale = best_table_scale(picked(d, train_pairs), train_table);
+        for (const double x : picked(d, test_pairs)) predicted_.push_back(scale * x);
+        target_.insert(target_.end(), test_table.begin(), test_table.end());
+        spearman_ += spearman_correlation(picked(d, test_pairs), test_table);
+        ++folds_;
+    }
+
+    void finish(fit_result& result) const {
+        result.cv_trials = per_trial_;
+        result.cv_log_likelihood = std::accumulate(per_trial_.begin(), per_trial_.end(), 0.0) /
+                                   static_cast<double>(per_trial_.size());
+        const double mean =
+            std::accumulate(target_.begin(), target_.end(), 0.0) / static_cast<double>(target_.size());
+        double error = 0, spread = 0;
+        for (std::size_t k = 0; k < target_.size(); ++k) {
+            error += std::pow(target_[k] - predicted_[k], 2);
+            spread += std::pow(target_[k] - mean, 2);
+        }
+        result.cv_loss = error / std::max(spread, 1e-300);
+        result.cv_spearman = spearman_ / folds_;
+    }
+
+  private:
+    std::size_t pair_count_;
+    std::vector<double> per_trial_;
+    double spearman_ = 0;
+    int folds_ = 0;
+    std::vector<double> predicted_, target_;
+};
+
 std::vector<fit_samples::trial> chosen_trials(const fit_samples& samples, const std::vector<int>& trials) {
     std::vector<fit_samples::trial> out;
     for (const int t : trials) out.push_back(samples.trials[t]);
@@ -869,7 +995,7 @@ void fit_options::validate() const {
     require(terms[0] || terms[1] || terms[2], "terms", "at least one of angles, positions, velocities");
 }
 
-fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
+fit_result fit_metric(const fit_samples& samples, const fit_options& options, const fit_result* warm_start) {
     options.validate();
     if (options.objective == fit_objective::votes && samples.trials.empty())
         throw input_error("fit", "the votes objective needs the experiment's trials, and none was attached");
@@ -879,7 +1005,13 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
     std::vector<double> table;
     for (const auto& pair : samples.pairs) table.push_back(pair.target);
     const fit_model model(samples, options, every_pair, table, every_trial);
-    const start_result best = best_of_starts(model, options, options.starts, options.seed);
+    std::optional<start_result> warm;
+    if (warm_start) {
+        warm = start_from(*warm_start);
+        if (warm_start->kind != options.kind || warm->weights.size() != model.columns())
+            throw settings_error("warm_start", "must be a fit of the same measure and terms");
+    }
+    const start_result best = best_of_starts(model, options, options.starts, options.seed, warm);
 
     fit_result result;
     result.objective = options.objective;
@@ -933,47 +1065,27 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
     result.cv_log_likelihood = result.cv_loss = result.cv_spearman = nan;
     const int folds = std::min<int>(options.folds, static_cast<int>(every_trial.size()));
     if (folds >= 2) {
-        std::vector<int> order = every_trial;
-        std::mt19937_64 shuffle(options.seed);
-        for (std::size_t k = order.size() - 1; k > 0; --k) std::swap(order[k], order[shuffle() % (k + 1)]);
         // Every pair's D under a fold's weights, whatever pairs the fold was fitted to.
         fit_options every_pair_options = options;
         every_pair_options.objective = fit_objective::table;
         const fit_model all_pairs(samples, every_pair_options, every_pair, table, {});
-        double log_likelihood = 0, spearman = 0;
-        std::vector<double> held_predicted, held_target;
+        held_out_scores scores(samples.pairs.size(), every_trial.size());
+        const auto split = trial_folds(static_cast<int>(every_trial.size()), folds, options.seed);
         for (int fold = 0; fold < folds; ++fold) {
-            std::vector<int> train, test;
-            for (std::size_t k = 0; k < order.size(); ++k)
-                (static_cast<int>(k % folds) == fold ? test : train).push_back(order[k]);
-            std::vector<int> train_pairs, test_pairs;
-            std::vector<double> train_table, test_table;
-            trials_table(samples, train, train_pairs, train_table);
-            trials_table(samples, test, test_pairs, test_table);
+            const auto& [train, test] = split[static_cast<std::size_t>(fold)];
+            const auto train_trials = chosen_trials(samples, train);
+            std::vector<int> train_pairs;
+            std::vector<double> train_table;
+            trials_table(train_trials, samples.pairs.size(), train_pairs, train_table);
             const bool table_objective = options.objective == fit_objective::table;
             const fit_model train_model(samples, options, table_objective ? train_pairs : every_pair,
                                         table_objective ? train_table : std::vector<double>{}, train);
             const start_result r = best_of_starts(train_model, options, std::max(10, options.starts / 20),
                                                   options.seed + fold + 1);
-            const Eigen::VectorXd fold_d = predict(all_pairs, r) / r.weights.sum();
-            const double beta = best_choice_scale(train_model.trials(), fold_d);
-            log_likelihood -=
-                choice_loss(chosen_trials(samples, test), beta * fold_d) * static_cast<double>(test.size());
-            const double scale = best_table_scale(picked(fold_d, train_pairs), train_table);
-            for (const double x : picked(fold_d, test_pairs)) held_predicted.push_back(scale * x);
-            held_target.insert(held_target.end(), test_table.begin(), test_table.end());
-            spearman += spearman_correlation(picked(fold_d, test_pairs), test_table);
+            scores.add(train_trials, chosen_trials(samples, test), test,
+                       predict(all_pairs, r) / r.weights.sum());
         }
-        result.cv_log_likelihood = log_likelihood / static_cast<double>(every_trial.size());
-        const double mean = std::accumulate(held_target.begin(), held_target.end(), 0.0) /
-                            static_cast<double>(held_target.size());
-        double error = 0, spread = 0;
-        for (std::size_t k = 0; k < held_target.size(); ++k) {
-            error += std::pow(held_target[k] - held_predicted[k], 2);
-            spread += std::pow(held_target[k] - mean, 2);
-        }
-        result.cv_loss = error / std::max(spread, 1e-300);
-        result.cv_spearman = spearman / folds;
+        scores.finish(result);
     }
     return result;
 }
@@ -981,6 +1093,7 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options) {
 std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, const experiment& votes,
                                              const metric& base, const fit_options& options, int rounds) {
     if (rounds < 1) throw input_error("fit", "rounds must be at least 1, not " + std::to_string(rounds));
+    options.validate();
     const auto features_under = [&](const metric& m) {
         std::vector<frame_features> features(clips.size());
         parallel_for(clips.size(), options.threads,
@@ -988,21 +1101,110 @@ std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, con
         return features;
     };
     const std::vector<frame_features> features = features_under(base);
-    const distance_table table = make_distance_table(votes);
-    std::vector<fit_result> results;
-    std::vector<frame_features> curves;
-    for (int round = 0; round < rounds; ++round) {
-        fit_samples samples = sample_for_fit(features, table, options.threads, curves);
-        attach_trials(samples, votes);
-        // The curves move the minimum a little, not to another valley: later rounds need fewer starts.
-        fit_options round_options = options;
-        if (round > 0) round_options.starts = std::max(10, options.starts / 10);
-        // Only the last round's fit is used, and judged on held-out trials.
-        if (round + 1 < rounds) round_options.folds = 0;
-        results.push_back(fit_metric(samples, round_options));
-        if (round + 1 < rounds) curves = features_under(results.back().fitted);
+    // The first round's samples of every pair: those of a fold are some of them.
+    const fit_samples base_samples = sample_for_fit(features, make_distance_table(votes), options.threads);
+    // The rounds on some of the votes' trials.
+    const auto fit_rounds = [&](const experiment& some, const fit_options& some_options) {
+        const distance_table table = make_distance_table(some);
+        std::vector<fit_result> results;
+        std::vector<frame_features> curves;
+        for (int round = 0; round < rounds; ++round) {
+            fit_samples samples = round == 0 ? samples_of_table(base_samples, table)
+                                             : sample_for_fit(features, table, options.threads, curves);
+            attach_trials(samples, some);
+            // The curves move the minimum a little, not to another valley: later rounds need
+            // fewer starts, and one starts from the last round's fit.
+            fit_options round_options = some_options;
+            if (round > 0) round_options.starts = std::max(10, some_options.starts / 10);
+            round_options.folds = 0;
+            results.push_back(
+                fit_metric(samples, round_options, results.empty() ? nullptr : &results.back()));
+            if (round + 1 < rounds) curves = features_under(results.back().fitted);
+        }
+        return results;
+    };
+    std::vector<fit_result> results = fit_rounds(votes, options);
+
+    // Held out the way the fitted metric is used: each fold's rounds fitted to its training trials
+    // alone (the curves of the later rounds come from its fits, so they must not see the held-out
+    // trials), then the clip distances computed afresh under the fold's metric.
+    const int folds = std::min<int>(options.folds, static_cast<int>(votes.trials.size()));
+    if (folds >= 2) {
+        fit_samples scoring;  // every clip pair, for the trials' pair indices
+        scoring.clips = votes.clips;
+        for (int a = 0; a < static_cast<int>(clips.size()); ++a)
+            for (int b = a + 1; b < static_cast<int>(clips.size()); ++b) {
+                fit_samples::pair pair;
+                pair.a = a;
+                pair.b = b;
+                scoring.pairs.push_back(pair);
+            }
+        const auto trials_of = [&](const std::vector<int>& indices) {
+            experiment some{votes.clips, {}};
+            for (const int t : indices) some.trials.push_back(votes.trials[static_cast<std::size_t>(t)]);
+            fit_samples attached = scoring;
+            attach_trials(attached, some);
+            return std::pair{some, attached.trials};
+        };
+        held_out_scores scores(scoring.pairs.size(), votes.trials.size());
+        const auto split = trial_folds(static_cast<int>(votes.trials.size()), folds, options.seed);
+        for (int fold = 0; fold < folds; ++fold) {
+            const auto& [train_indices, test_indices] = split[static_cast<std::size_t>(fold)];
+            const auto [train, train_trials] = trials_of(train_indices);
+            const auto test_trials = trials_of(test_indices).second;
+            fit_options fold_options = options;
+            fold_options.starts = std::max(10, options.starts / 20);
+            fold_options.seed = options.seed + static_cast<std::uint64_t>(fold) + 1;
+            const metric fitted = fit_rounds(train, fold_options).back().fitted;
+            const std::vector<frame_features> scored = features_under(fitted);
+            const Eigen::MatrixXd distances = clip_distance_table(
+                scored, options.threads, 2, comparable_periods(scored, features, options.threads));
+            Eigen::VectorXd d(static_cast<Eigen::Index>(scoring.pairs.size()));
+            for (std::size_t k = 0; k < scoring.pairs.size(); ++k)
+                d[static_cast<Eigen::Index>(k)] = distances(scoring.pairs[k].a, scoring.pairs[k].b);
+            scores.add(train_trials, test_trials, test_indices, d);
+        }
+        scores.finish(results.back());
     }
     return results;
+}
+
+std::size_t choose_fit(const std::vector<fit_result>& fits) {
+    if (fits.empty()) throw input_error("fit", "no fit to choose from");
+    const auto held_out = [](const fit_result& f) {
+        return !f.cv_trials.empty() && std::isfinite(f.cv_log_likelihood);
+    };
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < fits.size(); ++k) {
+        const bool better = held_out(fits[k]) && held_out(fits[best])
+                                ? fits[k].cv_log_likelihood > fits[best].cv_log_likelihood
+                                : fits[k].loss < fits[best].loss;
+        if (better) best = k;
+    }
+    if (!held_out(fits[best])) return best;
+    const auto within_error = [&](const fit_result& f) {
+        if (!held_out(f) || f.cv_trials.size() != fits[best].cv_trials.size()) return false;
+        const auto n = static_cast<double>(f.cv_trials.size());
+        double mean = 0, square = 0;
+        for (std::size_t t = 0; t < f.cv_trials.size(); ++t) {
+            const double difference = fits[best].cv_trials[t] - f.cv_trials[t];
+            mean += difference;
+            square += difference * difference;
+        }
+        mean /= n;
+        const double error = n > 1 ? std::sqrt(std::max(square / n - mean * mean, 0.0) / (n - 1)) : 0;
+        return mean <= error;
+    };
+    std::size_t chosen = best;
+    for (std::size_t k = 0; k < fits.size(); ++k) {
+        if (k == chosen || !within_error(fits[k])) continue;
+        const int parameters = measure_parameters(fits[k].kind);
+        const int chosen_parameters = measure_parameters(fits[chosen].kind);
+        if (parameters < chosen_parameters ||
+            (parameters == chosen_parameters && fits[k].cv_log_likelihood > fits[chosen].cv_log_likelihood))
+            chosen = k;
+    }
+    return chosen;
 }
 
 }  // namespace motion

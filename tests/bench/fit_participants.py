@@ -99,7 +99,8 @@ def main():
                     run("distances", *walks, "--metric", fitted, "--csv", fitted_csv)
                     _, recovered = table_csv(fitted_csv)
                     fits = json.load(open(report))["fits"]
-                    best = max(fits, key=lambda f: f["cv_log_likelihood"])
+                    chosen = json.load(open(fitted))["measure"]["kind"]  # graphbuild's choice (choose_fit)
+                    best = next(f for f in fits if f["measure"] == chosen)
                     print(f"| {label} | {noise:.0%} | {objective} | {spearman(upper(recovered), upper(hidden)):.3f}"
                           f" | {raw_rank:.3f} | {best['cv_log_likelihood']:.3f} | {best['measure']} | {seconds:.0f} s |",
                           flush=True)

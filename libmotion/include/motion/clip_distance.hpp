@@ -6,6 +6,7 @@
 #include <motion/features.hpp>
 #include <motion/period.hpp>
 #include <motion/timewarp.hpp>
+#include <span>
 #include <vector>
 
 namespace motion {
@@ -19,6 +20,9 @@ struct clip_comparison {
     Eigen::MatrixXf grid;
 };
 
+/// Whether a blending curve with `slope_limit` can run once around both periods.
+bool periods_comparable(const gait_period& a, const gait_period& b, int slope_limit = 2);
+
 /// Compares one period of A with one period of B. The grid is cyclic in both axes: the curve may
 /// start at any frame of B's period (A's starts at its period's start) and runs once around both,
 /// monotone and continuous, with at most `slope_limit` frames of one clip alone in a row.
@@ -30,10 +34,11 @@ clip_comparison compare_periods(const frame_features& a, const gait_period& peri
 /// find_period on each clip, then compare_periods.
 clip_comparison compare_clips(const frame_features& a, const frame_features& b, int slope_limit = 2);
 
-/// Clip distances between every pair of clips: each clip's period found once, each pair compared
-/// once as (a, b) with a < b and mirrored, 0 on the diagonal. On `threads` threads (0: all
-/// cores); the same numbers for any count.
+/// Clip distances between every pair of clips: each clip's period found once (or `periods`, one
+/// per clip, e.g. found under another metric), each pair compared once as (a, b) with a < b and
+/// mirrored, 0 on the diagonal. On `threads` threads (0: all cores); the same numbers for any
+/// count.
 Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads = 0,
-                                    int slope_limit = 2);
+                                    int slope_limit = 2, std::span<const gait_period> periods = {});
 
 }  // namespace motion

@@ -42,7 +42,8 @@ struct fit_samples {
 /// its order, at the base metric's rate and of one skeleton; the base metric's weights choose
 /// which points are sampled (every point with a weight of its term). The blending curves and
 /// alignments come from `curves` when given (the same clips under another metric, e.g. a fit's),
-/// else from `clips`.
+/// else from `clips`, and so do the periods, unless two of the curves' are too unlike for a
+/// blending curve (then the periods of `clips`).
 fit_samples sample_for_fit(const std::vector<frame_features>& clips, const distance_table& table,
                            int threads = 0, std::span<const frame_features> curves = {});
 
@@ -87,6 +88,7 @@ struct fit_result {
     /// trial, the table loss against the held-out trials' table (at the scale fitted without
     /// them), and the mean over folds of the rank correlation with that table. NaN without folds.
     double cv_log_likelihood = 0, cv_loss = 0, cv_spearman = 0;
+    std::vector<double> cv_trials;  ///< per trial, its log-likelihood when held out (empty without folds)
     int starts = 0;
     /// Per term, per scored point: the fitted weight (coefficient folded in).
     std::array<std::vector<std::pair<std::string, double>>, 3> weights;
@@ -97,15 +99,29 @@ struct fit_result {
 /// power n) to the objective: `starts` random starts, each a projected descent with analytic
 /// derivatives (Newton's steps for the votes, gradient steps for the table) and backtracking line
 /// searches until it stops improving; the best start is kept. Reproducible for a seed, whatever the thread
-/// count. The votes objective needs trials.
-fit_result fit_metric(const fit_samples& samples, const fit_options& options);
+/// count. The votes objective needs trials. With `warm_start` (a fit of the same measure and
+/// terms), one more descent starts from its weights and measure.
+fit_result fit_metric(const fit_samples& samples, const fit_options& options,
+                      const fit_result* warm_start = nullptr);
 
 /// fit_metric, then `rounds - 1` times: every pair's blending curve and alignment recomputed
 /// under the last round's fitted metric (the points sampled stay those of `base`), and fitted
-/// again with a tenth of the starts (at least 10). The clips are the votes', in their order. One
-/// result per round; only the last is cross-validated (the others' held-out measures are NaN).
+/// again with a tenth of the starts (at least 10) and one from the last round's fit. The clips
+/// are the votes', in their order. One result per round. Only the last has held-out measures
+/// (the others' are NaN), and they judge the fitted metric as it is used: in each fold every
+/// round is fitted to the training trials alone (a twentieth of the starts), and the held-out
+/// trials are scored with clip distances computed afresh under the fold's metric
+/// (clip_distance_table).
 std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, const experiment& votes,
                                              const metric& base, const fit_options& options, int rounds);
+
+/// Which of several fits (of different measures, to the same votes) to use: of those whose
+/// held-out log-likelihood is within one standard error of the best's (the error of the mean
+/// per-trial difference from it), the one with the fewest measure parameters, then the best
+/// held-out: the held-out differences between measures are often within their noise, and extra
+/// parameters then fit the noise of the votes rather than the participant. Without held-out
+/// measures, the lowest loss. `fits` must not be empty.
+std::size_t choose_fit(const std::vector<fit_result>& fits);
 
 /// Pearson and Spearman correlation of two equally long series.
 double pearson_correlation(const std::vector<double>& x, const std::vector<double>& y);
