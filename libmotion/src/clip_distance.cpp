@@ -51,14 +51,14 @@ clip_comparison compare_clips(const frame_features& a, const frame_features& b, 
 }
 
 Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads, int slope_limit,
-                                    std::span<const gait_period> given) {
+                                    std::span<const gait_period> given_periods) {
     const auto n = static_cast<int>(clips.size());
     for (const auto& c : clips) check_comparable(clips.front(), c);
-    if (!given.empty() && given.size() != clips.size())
-        throw input_error("distances",
-                          std::to_string(given.size()) + " periods for " + std::to_string(n) + " clips");
-    std::vector<gait_period> periods(given.begin(), given.end());
-    if (given.empty()) {
+    if (!given_periods.empty() && given_periods.size() != clips.size())
+        throw input_error("distances", std::to_string(given_periods.size()) + " periods for " +
+                                           std::to_string(n) + " clips");
+    std::vector<gait_period> periods(given_periods.begin(), given_periods.end());
+    if (given_periods.empty()) {
         periods.resize(static_cast<std::size_t>(n));
         parallel_for(n, threads, [&](std::size_t k) { periods[k] = find_period(clips[k]); });
     }

@@ -11,6 +11,7 @@
 #include <optional>
 #include <random>
 #include <span>
+#include <stdexcept>
 
 #include "floor_fit.hpp"
 #include "random.hpp"
@@ -509,7 +510,8 @@ votes_newton newton_system(const measure_tables& t, const start_result& r, int m
         h(f, f + 1) += first * by_d.dot(t.first_second * w);
         h(f + 1, f + 1) += by_d.dot(t.second_second * w);
     }
-    Eigen::MatrixXd symmetric = h.selfadjointView<Eigen::Upper>();  // the cross terms were added above
+    // The second-derivative terms went into the upper triangle only.
+    Eigen::MatrixXd symmetric = h.selfadjointView<Eigen::Upper>();
     h = std::move(symmetric);
     return system;
 }
@@ -571,12 +573,13 @@ void descend_votes(const fit_model& model, measure_kind kind, int moving, int it
             damped.diagonal() += damping * diagonal;
             const auto step = projected_step(damped, system.gradient, free_weights);
             if (!step) continue;
-            // A step that the quadratic model says lowers the loss by less than 1e-6 of it: the
-            // minimum, to the tolerance below. One that does not lower it (the weights set to 0
-            // moved too): damp more.
+            // A step that the quadratic model, barely damped, says gains less than 1e-6 of the
+            // loss: the minimum, to the tolerance below (a heavily damped step is short for the
+            // damping's sake, so it is tried). One that does not go downhill (the weights set to
+            // 0 moved too): damp more.
             const double predicted = -system.gradient.dot(*step);
             if (!(predicted > 0)) continue;
-            if (predicted < 1e-6 * r.loss) break;
+            if (predicted < 1e-6 * r.loss && damping <= 1e-3) break;
             Eigen::VectorXd w = Eigen::VectorXd::Zero(r.weights.size());
             w(system.free) = (free_weights + step->head(f)).cwiseMax(0.0);
             if (!(w.sum() > 0)) continue;
@@ -761,10 +764,6 @@ std::vector<gait_period> comparable_periods(std::span<const frame_features> pref
     return periods;
 }
 
-}  // namespace
-
-namespace {
-
 /// The samples of the pairs that have a distance in `table` (whose clips are the samples'), with
 /// its distances, and no trials.
 fit_samples samples_of_table(const fit_samples& all, const distance_table& table) {
@@ -915,7 +914,7 @@ std::vector<std::pair<std::vector<int>, std::vector<int>>> trial_folds(int n, in
     std::vector<int> order(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), 0);
     std::mt19937_64 shuffle(seed);
-    for (std::size_t k = order.size() - 1; k > 0; --k) std::swap(order[k], order[shuffle() % (k + 1)]);
+    for (std::size_t k = order.size(); k-- > 1;) std::swap(order[k], order[shuffle() % (k + 1)]);
     std::vector<std::pair<std::vector<int>, std::vector<int>>> out(static_cast<std::size_t>(folds));
     for (std::size_t k = 0; k < order.size(); ++k) {
         auto& [train, test] = out[k % static_cast<std::size_t>(folds)];
@@ -938,6 +937,8 @@ class held_out_scores {
     /// `test_indices`: the held-out trials' places among all trials.
     void add(std::span<const fit_samples::trial> train, std::span<const fit_samples::trial> test,
              const std::vector<int>& test_indices, const Eigen::VectorXd& d) {
+        if (test.size() != test_indices.size())
+            throw std::invalid_argument("held_out_scores: every held-out trial needs its index");
         const double beta = best_choice_scale(train, d);
         for (std::size_t k = 0; k < test.size(); ++k)
             per_trial_[static_cast<std::size_t>(test_indices[k])] =
@@ -1174,14 +1175,16 @@ std::size_t choose_fit(const std::vector<fit_result>& fits) {
     const auto held_out = [](const fit_result& f) {
         return !f.cv_trials.empty() && std::isfinite(f.cv_log_likelihood);
     };
+    // Judged on held-out trials only if every fit has them; NaN never wins.
+    const bool all_held_out = std::all_of(fits.begin(), fits.end(), held_out);
+    const auto score = [&](const fit_result& f) {
+        const double x = all_held_out ? -f.cv_log_likelihood : f.loss;
+        return std::isnan(x) ? std::numeric_limits<double>::infinity() : x;
+    };
     std::size_t best = 0;
-    for (std::size_t k = 1; k < fits.size(); ++k) {
-        const bool better = held_out(fits[k]) && held_out(fits[best])
-                                ? fits[k].cv_log_likelihood > fits[best].cv_log_likelihood
-                                : fits[k].loss < fits[best].loss;
-        if (better) best = k;
-    }
-    if (!held_out(fits[best])) return best;
+    for (std::size_t k = 1; k < fits.size(); ++k)
+        if (score(fits[k]) < score(fits[best])) best = k;
+    if (!all_held_out) return best;
     const auto within_error = [&](const fit_result& f) {
         if (!held_out(f) || f.cv_trials.size() != fits[best].cv_trials.size()) return false;
         const auto n = static_cast<double>(f.cv_trials.size());

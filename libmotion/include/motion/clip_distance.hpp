@@ -34,11 +34,11 @@ clip_comparison compare_periods(const frame_features& a, const gait_period& peri
 /// find_period on each clip, then compare_periods.
 clip_comparison compare_clips(const frame_features& a, const frame_features& b, int slope_limit = 2);
 
-/// Clip distances between every pair of clips: each clip's period found once (or `periods`, one
+/// Clip distances between every pair of clips: each clip's period found once (or `given_periods`, one
 /// per clip, e.g. found under another metric), each pair compared once as (a, b) with a < b and
 /// mirrored, 0 on the diagonal. On `threads` threads (0: all cores); the same numbers for any
 /// count.
 Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads = 0,
-                                    int slope_limit = 2, std::span<const gait_period> periods = {});
+                                    int slope_limit = 2, std::span<const gait_period> given_periods = {});
 
 }  // namespace motion

@@ -1,6 +1,6 @@
 #pragma once
 // Fitting the metric's weights and measure to a perceptual experiment's votes (or to the distance
-// table they give), by random-start gradient descent.
+// table they give), by random-start descents with analytic derivatives.
 
 #include <cstdint>
 #include <motion/clip.hpp>
@@ -88,8 +88,10 @@ struct fit_result {
     /// trial, the table loss against the held-out trials' table (at the scale fitted without
     /// them), and the mean over folds of the rank correlation with that table. NaN without folds.
     double cv_log_likelihood = 0, cv_loss = 0, cv_spearman = 0;
-    std::vector<double> cv_trials;  ///< per trial, its log-likelihood when held out (empty without folds)
-    int starts = 0;
+    /// Per trial (of samples.trials for fit_metric, of the votes for fit_metric_in_rounds), its
+    /// log-likelihood when held out; empty without folds.
+    std::vector<double> cv_trials;
+    int starts = 0;  ///< random starts (a warm start is one more)
     /// Per term, per scored point: the fitted weight (coefficient folded in).
     std::array<std::vector<std::pair<std::string, double>>, 3> weights;
     std::vector<std::string> near_zero;  ///< "term:point" whose weight ended below 1 % of the term's largest
@@ -97,8 +99,9 @@ struct fit_result {
 
 /// Fits the weights (>= 0) of the chosen terms and the measure's parameters (sigmoid s and c,
 /// power n) to the objective: `starts` random starts, each a projected descent with analytic
-/// derivatives (Newton's steps for the votes, gradient steps for the table) and backtracking line
-/// searches until it stops improving; the best start is kept. Reproducible for a seed, whatever the thread
+/// derivatives until it stops improving (for the votes, damped Newton steps on the weights and
+/// then on the weights and parameters together; for the table, gradient steps with backtracking
+/// line searches); the best start is kept. Reproducible for a seed, whatever the thread
 /// count. The votes objective needs trials. With `warm_start` (a fit of the same measure and
 /// terms), one more descent starts from its weights and measure.
 fit_result fit_metric(const fit_samples& samples, const fit_options& options,
@@ -109,7 +112,8 @@ fit_result fit_metric(const fit_samples& samples, const fit_options& options,
 /// again with a tenth of the starts (at least 10) and one from the last round's fit. The clips
 /// are the votes', in their order. One result per round. Only the last has held-out measures
 /// (the others' are NaN), and they judge the fitted metric as it is used: in each fold every
-/// round is fitted to the training trials alone (a twentieth of the starts), and the held-out
+/// round is fitted to the training trials alone (a twentieth of the starts, later rounds a tenth
+/// of that, at least 10), and the held-out
 /// trials are scored with clip distances computed afresh under the fold's metric
 /// (clip_distance_table).
 std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, const experiment& votes,
@@ -120,7 +124,7 @@ std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, con
 /// per-trial difference from it), the one with the fewest measure parameters, then the best
 /// held-out: the held-out differences between measures are often within their noise, and extra
 /// parameters then fit the noise of the votes rather than the participant. Without held-out
-/// measures, the lowest loss. `fits` must not be empty.
+/// measures for every fit, the lowest loss. Throws input_error for no fits.
 std::size_t choose_fit(const std::vector<fit_result>& fits);
 
 /// Pearson and Spearman correlation of two equally long series.
