@@ -6,6 +6,12 @@
 
 namespace motion {
 
+std::vector<gait_period> find_periods(std::span<const frame_features> clips, int threads) {
+    std::vector<gait_period> periods(clips.size());
+    parallel_for(clips.size(), threads, [&](std::size_t k) { periods[k] = find_period(clips[k]); });
+    return periods;
+}
+
 bool periods_comparable(const gait_period& a, const gait_period& b, int slope_limit) {
     const int longer = std::max(a.period_frames, b.period_frames);
     const int shorter = std::min(a.period_frames, b.period_frames);
@@ -57,11 +63,9 @@ Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, in
     if (!given_periods.empty() && given_periods.size() != clips.size())
         throw input_error("distances", std::to_string(given_periods.size()) + " periods for " +
                                            std::to_string(n) + " clips");
-    std::vector<gait_period> periods(given_periods.begin(), given_periods.end());
-    if (given_periods.empty()) {
-        periods.resize(static_cast<std::size_t>(n));
-        parallel_for(n, threads, [&](std::size_t k) { periods[k] = find_period(clips[k]); });
-    }
+    const std::vector<gait_period> periods =
+        given_periods.empty() ? find_periods(clips, threads)
+                              : std::vector<gait_period>(given_periods.begin(), given_periods.end());
     std::vector<std::pair<int, int>> pairs;
     for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b) pairs.emplace_back(a, b);

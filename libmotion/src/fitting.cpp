@@ -752,15 +752,10 @@ namespace {
 /// one side more can find a whole stride in one walk and a step in the next.
 std::vector<gait_period> comparable_periods(std::span<const frame_features> preferred,
                                             std::span<const frame_features> fallback, int threads) {
-    const auto periods_of = [&](std::span<const frame_features> clips) {
-        std::vector<gait_period> periods(clips.size());
-        parallel_for(clips.size(), threads, [&](std::size_t k) { periods[k] = find_period(clips[k]); });
-        return periods;
-    };
-    std::vector<gait_period> periods = periods_of(preferred);
+    std::vector<gait_period> periods = find_periods(preferred, threads);
     for (const auto& a : periods)
         for (const auto& b : periods)
-            if (!periods_comparable(a, b)) return periods_of(fallback);
+            if (!periods_comparable(a, b)) return find_periods(fallback, threads);
     return periods;
 }
 

@@ -20,6 +20,9 @@ struct clip_comparison {
     Eigen::MatrixXf grid;
 };
 
+/// find_period of every clip, on `threads` threads (0: all cores).
+std::vector<gait_period> find_periods(std::span<const frame_features> clips, int threads = 0);
+
 /// Whether a blending curve with `slope_limit` can run once around both periods.
 bool periods_comparable(const gait_period& a, const gait_period& b, int slope_limit = 2);
 
