@@ -48,7 +48,13 @@ const small_graph& turning_walks() {
         s.clips.push_back(walkgen::make_walk({.speed = 1.3, .seconds = 3}, "straight"));
         s.clips.push_back(walkgen::make_walk({.speed = 1.2, .turn_rate = 40, .seconds = 3}, "left"));
         s.clips.push_back(walkgen::make_walk({.speed = 1.2, .turn_rate = -40, .seconds = 3}, "right"));
-        s.graph = motion::build_motion_graph(s.clips, motion::default_metric(), {}).graph;
+        // An absolute threshold: a procedural loop's self score is about 0, so under the relative
+        // rule the clips would join by a few bridges only, and the mirror images left and right
+        // tie exactly for them: which one the straight walk reaches would depend on rounding.
+        motion::graph_build_settings settings;
+        settings.rule = motion::threshold_rule::absolute;
+        settings.threshold = 0.06;
+        s.graph = motion::build_motion_graph(s.clips, motion::default_metric(), settings).graph;
         return s;
     }();
     return made;
@@ -325,6 +331,7 @@ TEST_CASE("searches commit a part and go on: the walk joins up, halts at the end
     motion::path_settings settings;
     settings.playing.foot_lock = false;
     std::vector<std::uint64_t> expansions;
+    std::vector<int> searches;
     for (const double length : {800.0, 1600.0, 3200.0}) {
         INFO("length " << length);
         motion::floor_path path = arc(length / 2, 20);
@@ -364,15 +371,20 @@ TEST_CASE("searches commit a part and go on: the walk joins up, halts at the end
         // The scorer's error and the walk's distances come from separate plays of the same edges.
         CHECK(std::sqrt(scored.error / log.frames) >= r.mean_distance - 1e-9);
         CHECK(std::sqrt(scored.error / log.frames) <= r.largest_distance + 1e-9);
-        CHECK(r.mean_distance < 60);  // 15 transitions follow it loosely, but follow it
+        // 14 transitions between three walks follow it loosely (25-75 cm on average, depending on
+        // the transitions the rounding picks), but follow it: a walk that lost it is metres off.
+        CHECK(r.mean_distance < 100);
         expansions.push_back(r.expansions);
+        searches.push_back(r.searches);
     }
-    // Twice the length past the first search costs twice the expansions.
-    const double ratio = static_cast<double>(expansions[2] - expansions[1]) /
-                         static_cast<double>(expansions[1] - expansions[0]);
-    INFO("expansions " << expansions[0] << ", " << expansions[1] << ", " << expansions[2]);
-    CHECK(ratio > 1.4);
-    CHECK(ratio < 2.8);
+    // A search past the first costs no more on a longer path: what one costs depends on the
+    // graph around the walk (how many ways lead on), not on how much path is left.
+    const auto per_search = [&](int k) {
+        return static_cast<double>(expansions[k] - expansions[k - 1]) / (searches[k] - searches[k - 1]);
+    };
+    INFO("expansions " << expansions[0] << ", " << expansions[1] << ", " << expansions[2] << " in "
+                       << searches[0] << ", " << searches[1] << ", " << searches[2] << " searches");
+    CHECK(per_search(2) < 2 * per_search(1));
 }
 
 TEST_CASE("only clips that match, and a facing at the end, are terms of the same search", "[path]") {

@@ -200,6 +200,53 @@ TEST_CASE("scores are the same bytes for any thread count, and each tile is visi
     CHECK(visits.maxCoeff() == 1);
 }
 
+TEST_CASE("the metric is symmetric, so mirrored tiles are the scores of the clips the other way round",
+          "[scoring][data]") {
+    const auto m = metric_with({motion::measure_kind::sigmoid, 10, 0.2}, true, true, true);
+    const auto a = motion::make_features(bandai("musical_001"), m);
+    const auto b = motion::make_features(bandai("not-confident_001"), m);
+    const Eigen::MatrixXf ab = motion::score_matrix(a, b), ba = motion::score_matrix(b, a);
+    const Eigen::MatrixXf aa = motion::score_matrix(a, a);
+    CHECK((ab - ba.transpose()).cwiseAbs().maxCoeff() < 1e-5 * ab.maxCoeff());
+    CHECK((aa - aa.transpose()).cwiseAbs().maxCoeff() < 1e-5 * aa.maxCoeff());
+    // Mirrored: each tile of a x b visited once as itself and once transposed; a clip with itself
+    // scores the tiles on and above the diagonal only, and every pair is still visited once.
+    for (const bool same : {false, true}) {
+        const motion::frame_features& other = same ? a : b;
+        const Eigen::MatrixXf& straight = same ? aa : ab;
+        Eigen::MatrixXi visits = Eigen::MatrixXi::Zero(a.frames, other.frames);
+        Eigen::MatrixXi mirrored_visits = Eigen::MatrixXi::Zero(other.frames, a.frames);
+        Eigen::MatrixXf seen = Eigen::MatrixXf::Zero(a.frames, other.frames);
+        int tiles = 0;
+        motion::score_tiles(a, other, {.tile_size = 50, .threads = 2, .halo = 2, .mirror = true},
+                            [&](const motion::score_tile& tile) {
+                                ++tiles;
+                                auto& count = tile.transposed && !same ? mirrored_visits : visits;
+                                for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
+                                    for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) {
+                                        ++count(i, j);
+                                        if (same) seen(i, j) = tile.at(i, j);
+                                    }
+                                for (int i = tile.row_begin; i < tile.row_end; ++i)
+                                    for (int j = tile.col_begin; j < tile.col_end; ++j) {
+                                        const float expected =
+                                            tile.transposed ? straight(j, i) : straight(i, j);
+                                        CHECK(tile.at(i, j) == Approx(expected).epsilon(1e-5).margin(1e-6));
+                                    }
+                            });
+        CHECK(visits.minCoeff() == 1);
+        CHECK(visits.maxCoeff() == 1);
+        const int side = (a.frames + 49) / 50;
+        if (same) {
+            CHECK(tiles == side * side);
+            CHECK(seen == seen.transpose());  // to the bit, on the diagonal's tiles too
+        } else {
+            CHECK(mirrored_visits.minCoeff() == 1);
+            CHECK(mirrored_visits.maxCoeff() == 1);
+        }
+    }
+}
+
 TEST_CASE("clips that cannot be compared get a clear error", "[scoring][data]") {
     const auto m = motion::default_metric();
     const auto bandai_walk = motion::make_features(bandai("active_001"), m);

@@ -80,6 +80,21 @@ TEST_CASE("candidates fit their blends, lie under the threshold, keep the cap an
     CHECK(two.largest_threshold == one.largest_threshold);
     CHECK(two.self_scores == one.self_scores);
 
+    // The metric is symmetric and each pair of clips scored once for both directions: a
+    // candidate whose blend fits the other way round is a candidate that way too, same score.
+    std::map<std::tuple<int, int, int, int>, float> found;
+    for (const auto& c : one.candidates) found[{c.from_clip, c.from_frame, c.to_clip, c.to_frame}] = c.score;
+    int reversed = 0;
+    for (const auto& c : one.candidates) {
+        if (c.to_frame + 5 >= clips[c.to_clip].frames || c.from_frame + 6 >= clips[c.from_clip].frames)
+            continue;
+        const auto back = found.find({c.to_clip, c.to_frame, c.from_clip, c.from_frame});
+        REQUIRE(back != found.end());
+        CHECK(back->second == c.score);
+        ++reversed;
+    }
+    CHECK(reversed > static_cast<int>(one.candidates.size()) / 2);
+
     // The threshold is the percentile of all scores, to the histogram's resolution.
     std::vector<float> all;
     for (const auto& a : clips)

@@ -433,6 +433,32 @@ class tile_kernel {
     prefix_matrix dot_, cross_;
 };
 
+/// The tile's scores transposed into `buffer`, as a tile of B x A.
+score_tile transposed(const score_tile& tile, std::vector<float>& buffer) {
+    const int rows = tile.rows(), cols = tile.cols();
+    buffer.resize(tile.scores.size());
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c)
+            buffer[static_cast<std::size_t>(c) * rows + r] =
+                tile.scores[static_cast<std::size_t>(r) * cols + c];
+    score_tile mirror;
+    mirror.row_begin = tile.col_begin, mirror.row_end = tile.col_end;
+    mirror.col_begin = tile.row_begin, mirror.col_end = tile.row_end;
+    mirror.core_row_begin = tile.core_col_begin, mirror.core_row_end = tile.core_col_end;
+    mirror.core_col_begin = tile.core_row_begin, mirror.core_col_end = tile.core_row_end;
+    mirror.scores = buffer;
+    mirror.transposed = true;
+    return mirror;
+}
+
+/// A clip's tile on the diagonal, square: the scores above the diagonal copied below it, so that
+/// the whole matrix is symmetric to the bit, like its tiles off the diagonal and their mirrors.
+void mirror_upper_triangle(std::vector<float>& scores, int side) {
+    for (int r = 1; r < side; ++r)
+        for (int c = 0; c < r; ++c)
+            scores[static_cast<std::size_t>(r) * side + c] = scores[static_cast<std::size_t>(c) * side + r];
+}
+
 }  // namespace
 
 void check_comparable(const frame_features& a, const frame_features& b) {
@@ -457,20 +483,25 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
     const int size = options.tile_size > 0 ? options.tile_size : fitting_tile_size(halo);
     const int tile_rows = (a.frames + size - 1) / size;
     const int tile_cols = (b.frames + size - 1) / size;
-    const int tiles = tile_rows * tile_cols;
+    // A clip with itself, mirrored: the tiles on and above the diagonal stand for the rest.
+    const bool upper_only = options.mirror && &a == &b;
+    std::vector<std::pair<int, int>> tiles;
+    for (int r = 0; r < tile_rows; ++r)
+        for (int c = upper_only ? r : 0; c < tile_cols; ++c) tiles.emplace_back(r, c);
     std::mutex visiting;
-    // A kernel and a score buffer per worker, each on cache lines of its own.
+    // A kernel and score buffers per worker, each on cache lines of its own.
     struct alignas(64) workspace {
         tile_kernel kernel;
-        std::vector<float> scores;
+        std::vector<float> scores, mirrored;
     };
-    const int workers = worker_count(static_cast<std::size_t>(tiles), options.threads);
-    std::vector<workspace> spaces(static_cast<std::size_t>(workers), workspace{tile_kernel(a, b), {}});
-    parallel_for_workers(static_cast<std::size_t>(tiles), options.threads, [&](int worker, std::size_t t) {
+    const int workers = worker_count(tiles.size(), options.threads);
+    std::vector<workspace> spaces(static_cast<std::size_t>(workers), workspace{tile_kernel(a, b), {}, {}});
+    parallel_for_workers(tiles.size(), options.threads, [&](int worker, std::size_t t) {
+        const auto [tile_row, tile_col] = tiles[t];
         score_tile tile;
-        tile.core_row_begin = static_cast<int>(t / tile_cols) * size;
+        tile.core_row_begin = tile_row * size;
         tile.core_row_end = std::min(a.frames, tile.core_row_begin + size);
-        tile.core_col_begin = static_cast<int>(t % tile_cols) * size;
+        tile.core_col_begin = tile_col * size;
         tile.core_col_end = std::min(b.frames, tile.core_col_begin + size);
         tile.row_begin = std::max(0, tile.core_row_begin - halo);
         tile.row_end = std::min(a.frames, tile.core_row_end + halo);
@@ -478,12 +509,19 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
         tile.col_end = std::min(b.frames, tile.core_col_end + halo);
         workspace& space = spaces[static_cast<std::size_t>(worker)];
         space.kernel.run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, space.scores);
+        const bool on_diagonal = upper_only && tile_row == tile_col;
+        if (on_diagonal) mirror_upper_triangle(space.scores, tile.rows());
         tile.scores = space.scores;
-        if (options.concurrent_visits) {
+        const bool also_mirrored = options.mirror && !on_diagonal;
+        const auto visit_both = [&] {
             visit(tile);
+            if (also_mirrored) visit(transposed(tile, space.mirrored));
+        };
+        if (options.concurrent_visits) {
+            visit_both();
         } else {
             const std::lock_guard lock(visiting);
-            visit(tile);
+            visit_both();
         }
     });
 }

@@ -115,48 +115,55 @@ struct pair_search_context {
     score_histogram histogram;
 };
 
-/// Scores clip a against clip b and collects their minima: those below `threshold` (all when it
-/// is absent), the best spares, and for a clip with itself the band minima of its self score.
-pair_search search_pair(std::span<const frame_features> clips, int ca, int cb,
-                        std::optional<double> threshold, pair_search_context& context, std::mutex& merging) {
-    const auto& options = context.options;
-    const frame_features& a = clips[ca];
-    const frame_features& b = clips[cb];
-    const bool same = ca == cb;
-    const int band_low = static_cast<int>(std::lround(self_band_seconds[0] / a.frame_time));
-    const int band_high = static_cast<int>(std::lround(self_band_seconds[1] / a.frame_time));
-    const bool want_histogram = options.rule == threshold_rule::percentile;
-    const auto spare_budget = static_cast<std::size_t>(options.spares_per_pair);
-    // Spares: the pair's best overall, its best arriving near the target's start and its best
-    // leaving near the source's end, where a bridge makes the most of both clips.
-    const int spare_half = options.spare_blend_half;
-    const int reach = std::max(options.spare_end_frames, 1);
-    const auto arrives_first = [&](int j) { return j + spare_half + 1 < 2 * spare_half + 1 + reach; };
-    const auto leaves_last = [&](int i) { return i - spare_half > a.frames - 1 - 2 * spare_half - reach; };
-    best_list best_spares(spare_budget), first_spares(spare_budget), last_spares(spare_budget);
-
-    pair_search found;
-    // Per clip, only while it is scored against itself: 40 KiB.
-    std::unique_ptr<score_histogram> self_histogram;
-    if (same) {
-        found.band_minimum.assign(a.frames, std::numeric_limits<float>::infinity());
-        self_histogram = std::make_unique<score_histogram>();
+/// One direction of a clip pair, source to target, while its tiles arrive: its minima below
+/// the threshold (all when it is absent), the best spares, and for a clip with itself the band
+/// minima of its self score.
+class pair_direction {
+  public:
+    pair_direction(std::span<const frame_features> clips, int from, int to, std::optional<double> threshold,
+                   const transition_search_options& options)
+        : options_(options),
+          from_(from),
+          to_(to),
+          source_frames_(clips[from].frames),
+          target_frames_(clips[to].frames),
+          threshold_(threshold),
+          band_low_(static_cast<int>(std::lround(self_band_seconds[0] / clips[from].frame_time))),
+          band_high_(static_cast<int>(std::lround(self_band_seconds[1] / clips[from].frame_time))),
+          spare_budget_(static_cast<std::size_t>(options.spares_per_pair)),
+          best_spares_(spare_budget_),
+          first_spares_(spare_budget_),
+          last_spares_(spare_budget_) {
+        if (from == to) {
+            found_.band_minimum.assign(source_frames_, std::numeric_limits<float>::infinity());
+            self_histogram_ = std::make_unique<score_histogram>();
+        }
     }
-    scoring_options scoring{.threads = options.threads, .halo = options.radius, .concurrent_visits = true};
-    score_tiles(a, b, scoring, [&](const score_tile& tile) {
+
+    /// Adds a tile whose rows are the source's frames; may run on several threads at once, and
+    /// holds `merging` only to merge.
+    void add(const score_tile& tile, pair_search_context& context, std::mutex& merging) {
+        const bool same = from_ == to_;
+        const bool want_histogram = options_.rule == threshold_rule::percentile;
+        // Spares: the pair's best overall, its best arriving near the target's start and its best
+        // leaving near the source's end, where a bridge makes the most of both clips.
+        const int spare_half = options_.spare_blend_half;
+        const int reach = std::max(options_.spare_end_frames, 1);
+        const auto arrives_first = [&](int j) { return j + spare_half + 1 < 2 * spare_half + 1 + reach; };
+        const auto leaves_last = [&](int i) {
+            return i - spare_half > source_frames_ - 1 - 2 * spare_half - reach;
+        };
         std::vector<transition_candidate> kept, spares, first, last;
         std::uint64_t minima = 0;
-        for (const auto& m : local_minima(tile, options.radius)) {
-            const bool blend_fits = fits(m.i, m.j, a.frames, b.frames, same, options.blend_half);
-            if (blend_fits) {
-                ++minima;
-                if (!threshold || m.score < *threshold) kept.push_back({ca, m.i, cb, m.j, m.score});
-            }
-            if (spare_budget > 0 && blend_fits) {
-                const transition_candidate spare{ca, m.i, cb, m.j, m.score};
-                spares.push_back(spare);
-                if (arrives_first(m.j)) first.push_back(spare);
-                if (leaves_last(m.i)) last.push_back(spare);
+        for (const auto& m : local_minima(tile, options_.radius)) {
+            if (!fits(m.i, m.j, source_frames_, target_frames_, same, options_.blend_half)) continue;
+            const transition_candidate candidate{from_, m.i, to_, m.j, m.score};
+            ++minima;
+            if (!threshold_ || m.score < *threshold_) kept.push_back(candidate);
+            if (spare_budget_ > 0) {
+                spares.push_back(candidate);
+                if (arrives_first(m.j)) first.push_back(candidate);
+                if (leaves_last(m.i)) last.push_back(candidate);
             }
         }
         score_histogram local, own;
@@ -169,35 +176,72 @@ pair_search search_pair(std::span<const frame_features> clips, int ca, int cb,
                 if (want_histogram) local.add(score);
                 if (same) own.add(score);
                 const int shift = std::abs(i - j);
-                if (same && shift >= band_low && shift <= band_high)
+                if (same && shift >= band_low_ && shift <= band_high_)
                     band[i - tile.core_row_begin] = std::min(band[i - tile.core_row_begin], score);
             }
         const std::lock_guard lock(merging);
-        found.candidates.insert(found.candidates.end(), kept.begin(), kept.end());
-        best_spares.add(spares);
-        first_spares.add(first);
-        last_spares.add(last);
-        found.minima += minima;
+        found_.candidates.insert(found_.candidates.end(), kept.begin(), kept.end());
+        best_spares_.add(spares);
+        first_spares_.add(first);
+        last_spares_.add(last);
+        found_.minima += minima;
         if (want_histogram) context.histogram.merge(local);
-        if (same) self_histogram->merge(own);
+        if (same) self_histogram_->merge(own);
         for (int r = 0; r < static_cast<int>(band.size()); ++r)
-            found.band_minimum[tile.core_row_begin + r] =
-                std::min(found.band_minimum[tile.core_row_begin + r], band[r]);
+            found_.band_minimum[tile.core_row_begin + r] =
+                std::min(found_.band_minimum[tile.core_row_begin + r], band[r]);
         context.done += static_cast<std::uint64_t>(rows) * (tile.core_col_end - tile.core_col_begin);
         if (context.progress) context.progress(context.done, context.total);
-    });
-    if (same) found.median_score = self_histogram->percentile(50);
-    for (auto* list : {&best_spares, &first_spares, &last_spares}) {
-        const auto best = list->finish();
-        found.spares.insert(found.spares.end(), best.begin(), best.end());
     }
-    // Tiles arrive in any order: sort, so the result does not depend on the threads.
-    std::sort(found.candidates.begin(), found.candidates.end(), by_frames);
-    std::sort(found.spares.begin(), found.spares.end(), by_frames);
-    found.spares.erase(
-        std::unique(found.spares.begin(), found.spares.end(),
-                    [](const auto& x, const auto& y) { return !by_frames(x, y) && !by_frames(y, x); }),
-        found.spares.end());
+
+    /// What the direction found, once every tile is in.
+    pair_search finish() {
+        if (self_histogram_) found_.median_score = self_histogram_->percentile(50);
+        for (auto* list : {&best_spares_, &first_spares_, &last_spares_}) {
+            const auto best = list->finish();
+            found_.spares.insert(found_.spares.end(), best.begin(), best.end());
+        }
+        // Tiles arrive in any order: sort, so the result does not depend on the threads.
+        std::sort(found_.candidates.begin(), found_.candidates.end(), by_frames);
+        std::sort(found_.spares.begin(), found_.spares.end(), by_frames);
+        found_.spares.erase(
+            std::unique(found_.spares.begin(), found_.spares.end(),
+                        [](const auto& x, const auto& y) { return !by_frames(x, y) && !by_frames(y, x); }),
+            found_.spares.end());
+        return std::move(found_);
+    }
+
+  private:
+    const transition_search_options& options_;
+    int from_, to_;
+    int source_frames_, target_frames_;
+    std::optional<double> threshold_;
+    int band_low_, band_high_;  ///< the self score's band, in frames
+    std::size_t spare_budget_;
+    best_list best_spares_, first_spares_, last_spares_;
+    pair_search found_;
+    std::unique_ptr<score_histogram> self_histogram_;  ///< a clip with itself only: 40 KiB
+};
+
+/// Scores clip a against clip b once and searches both directions, a to b and b to a, with the
+/// same threshold (the rules' thresholds are symmetric): the scores of b to a are a to b's
+/// transposed. Returns a to b's search, then b to a's unless a is b.
+std::vector<pair_search> search_pair(std::span<const frame_features> clips, int ca, int cb,
+                                     std::optional<double> threshold, pair_search_context& context,
+                                     std::mutex& merging) {
+    std::vector<pair_direction> directions;
+    directions.reserve(2);
+    directions.emplace_back(clips, ca, cb, threshold, context.options);
+    if (ca != cb) directions.emplace_back(clips, cb, ca, threshold, context.options);
+    const scoring_options scoring{.threads = context.options.threads,
+                                  .halo = context.options.radius,
+                                  .concurrent_visits = true,
+                                  .mirror = true};
+    score_tiles(clips[ca], clips[cb], scoring, [&](const score_tile& tile) {
+        directions[tile.transposed && ca != cb ? 1 : 0].add(tile, context, merging);
+    });
+    std::vector<pair_search> found;
+    for (auto& direction : directions) found.push_back(direction.finish());
     return found;
 }
 
@@ -233,7 +277,7 @@ transition_search_result find_transition_candidates(std::span<const frame_featur
     // can threshold a pair of two clips.
     result.self_scores.resize(count);
     for (int c = 0; c < count; ++c) {
-        pairs[pair_index(c, c)] = search_pair(clips, c, c, absolute, context, merging);
+        pairs[pair_index(c, c)] = std::move(search_pair(clips, c, c, absolute, context, merging).front());
         // A clip that repeats itself exactly (a hand-made loop) scores 0 one cycle apart; its
         // scale is then a small part of how different its own frames are from each other.
         const double self = median_of_finite(pairs[pair_index(c, c)].band_minimum);
@@ -257,10 +301,11 @@ transition_search_result find_transition_candidates(std::span<const frame_featur
         return absolute;
     };
     for (int ca = 0; ca < count; ++ca)
-        for (int cb = 0; cb < count; ++cb)
-            if (ca != cb)
-                pairs[pair_index(ca, cb)] =
-                    search_pair(clips, ca, cb, pair_threshold(ca, cb), context, merging);
+        for (int cb = ca + 1; cb < count; ++cb) {
+            auto both = search_pair(clips, ca, cb, pair_threshold(ca, cb), context, merging);
+            pairs[pair_index(ca, cb)] = std::move(both[0]);
+            pairs[pair_index(cb, ca)] = std::move(both[1]);
+        }
 
     const double global = options.rule == threshold_rule::percentile
                               ? context.histogram.percentile(options.percentile)

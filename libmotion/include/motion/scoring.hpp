@@ -17,6 +17,9 @@ struct score_tile {
     int core_row_begin = 0, core_row_end = 0;
     int core_col_begin = 0, core_col_end = 0;
     std::span<const float> scores;
+    /// Set on the tiles scoring_options::mirror adds: scored as A x B and visited transposed, so
+    /// its rows are frames of B and its columns frames of A.
+    bool transposed = false;
 
     int rows() const { return row_end - row_begin; }
     int cols() const { return col_end - col_begin; }
@@ -35,6 +38,12 @@ struct scoring_options {
     /// Call the visitor from the worker threads at once: for visitors that do real work per tile
     /// and lock only around what they share.
     bool concurrent_visits = false;
+    /// Also visit every tile transposed, as a tile of B x A: the metric is symmetric (D_AB(i, j) =
+    /// D_BA(j, i): the best alignment of B onto A is the inverse of A's onto B), so both orders
+    /// cost one scoring. When a and b are the same object, only the tiles on and above the
+    /// diagonal are scored (those on it made symmetric) and those above it visited both ways: a
+    /// clip's whole matrix, symmetric to the bit, for a little over half the work.
+    bool mirror = false;
 };
 
 /// Called once per tile, in no fixed order, one call at a time unless concurrent_visits is set.

@@ -73,7 +73,9 @@ struct transition_search_result {
 /// Called now and then with the frame pairs scored so far and the total.
 using progress_callback = std::function<void(std::uint64_t done, std::uint64_t total)>;
 
-/// Scores every clip pair (each clip with itself too) tile by tile and keeps the local minima
+/// Scores every clip pair (each clip with itself too) tile by tile, each pair of two clips once
+/// for both directions and a clip with itself for little over half its pairs (the metric is
+/// symmetric: scoring_options::mirror), and keeps the local minima
 /// below the pair's threshold whose blend windows fit in both clips and continue into the target,
 /// leaving out pairs of a clip with itself within one blend window of the diagonal. Each clip is
 /// scored against itself first, which gives the self scores of the relative rule. Memory is
