@@ -82,6 +82,26 @@ TEST_CASE("the fast scores match the reference on a 120 fps clip scored at 30 fp
     CHECK(relative_error(e, e, metric_with({motion::measure_kind::abs}, true, true, true), 1, 1) < 1e-4);
 }
 
+TEST_CASE("the fast scores match the reference on clips going opposite ways, yaws near half a turn",
+          "[scoring][data]") {
+    // Two runs the other way round from each other, every pair: the alignment's yaws lie within a
+    // few degrees of half a turn, where its half angle is easily lost to cancellation.
+    const auto run = [](const char* name) {
+        return motion::load_bvh(test_data::file(
+            std::string("locomotion/bandai_namco_2_normal/dataset-2_run_normal_") + name + ".bvh"));
+    };
+    const auto all_terms = metric_with({motion::measure_kind::square}, true, true, true);
+    CHECK(relative_error(run("006"), run("005"), all_terms, 1, 1) < 1e-5);
+    // A walk against copies of itself turned by about half a turn: each frame's own pair, whose
+    // clouds match exactly, aligns at that yaw.
+    const auto walk = bandai("normal_001");
+    for (const double yaw : {std::numbers::pi - 1e-3, std::numbers::pi, 1e-4 - std::numbers::pi}) {
+        INFO("yaw " << yaw);
+        CHECK(relative_error(walk, test_motion::turned_and_moved(walk, yaw, 20, -30), all_terms, 1, 1) <
+              1e-5);
+    }
+}
+
 TEST_CASE("a clip scored against itself is 0 on the diagonal", "[scoring][data]") {
     const auto m = metric_with({.kind = motion::measure_kind::power, .n = 0.5}, true, true, true);
     const auto f = motion::make_features(bandai("chimpira_001"), m);
@@ -198,6 +218,22 @@ TEST_CASE("scores are the same bytes for any thread count, and each tile is visi
                         });
     CHECK(visits.minCoeff() == 1);
     CHECK(visits.maxCoeff() == 1);
+
+    // Many pairs at once, their tiles dealt to the same workers: each pair as scored alone.
+    const std::vector<motion::clip_pair> pairs{{&a, &b}, {&b, &b}, {&b, &a}};
+    std::vector<Eigen::MatrixXf> together{Eigen::MatrixXf::Zero(a.frames, b.frames),
+                                          Eigen::MatrixXf::Zero(b.frames, b.frames),
+                                          Eigen::MatrixXf::Zero(b.frames, a.frames)};
+    motion::score_tiles(pairs, {.tile_size = 32, .threads = 3},
+                        [&](std::size_t p, const motion::score_tile& tile) {
+                            for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
+                                for (int j = tile.core_col_begin; j < tile.core_col_end; ++j)
+                                    together[p](i, j) = tile.at(i, j);
+                        });
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const auto alone = motion::score_matrix(*pairs[p].a, *pairs[p].b, {.tile_size = 32, .threads = 1});
+        CHECK(std::memcmp(alone.data(), together[p].data(), sizeof(float) * alone.size()) == 0);
+    }
 }
 
 TEST_CASE("the metric is symmetric, so mirrored tiles are the scores of the clips the other way round",

@@ -5,6 +5,7 @@
 #include <motion/scoring.hpp>
 #include <mutex>
 #include <numbers>
+#include <optional>
 
 #include "floor_fit.hpp"
 
@@ -75,6 +76,22 @@ bool any_lane_above(const Eigen::Array<Scalar, lanes, 1>& a, Scalar limit) {
 template <class Scalar, int lanes>
 bool any_lane_at_most(const Eigen::Array<Scalar, lanes, 1>& a, Scalar limit) {
     return any_lane<false>(a, limit);
+}
+
+/// Lane by lane `when` where `condition` >= 0, else `otherwise`, by vector blends (Eigen's
+/// select() goes lane by lane).
+inline block where_non_negative(const block& condition, const block& when, const block& otherwise) {
+    namespace simd = Eigen::internal;
+    using packet = simd::packet_traits<float>::type;
+    constexpr int size = static_cast<int>(sizeof(packet) / sizeof(float));
+    block out;
+    for (int k = 0; k < block_width; k += size) {
+        const packet negative =
+            simd::pcmp_lt(simd::ploadu<packet>(condition.data() + k), simd::pzero(packet{}));
+        simd::pstoreu(out.data() + k, simd::pselect(negative, simd::ploadu<packet>(otherwise.data() + k),
+                                                    simd::ploadu<packet>(when.data() + k)));
+    }
+    return out;
 }
 
 /// The Cephes asinf polynomial: asin(x) = x (1 + z P(z)) with z = x^2, for x in [0, 0.5].
@@ -157,11 +174,19 @@ inline block nearer_chord(float aw, float ax, float ay, float az, const Eigen::A
     return chord;
 }
 
-/// acc += weight * F(angle) for the angle 4 asin(sqrt(chord) / 2) of a squared chord. (For square F
-/// the angle's square is u (1 + u P(u))^2 with u = chord / 4, no square root: measured 10-15 %
-/// faster, but it changes the scores' last bits and with them the 68-clip graph.)
+/// acc += weight * F(angle) for the angle 4 asin(sqrt(chord) / 2) of a squared chord.
 template <measure_kind kind>
 inline void add_angle_measured(block& acc, float weight, const block& chord, const measure& f) {
+    if constexpr (kind == measure_kind::square) {
+        // asin(x)^2 = z (1 + z P(z))^2 with z = x^2 = chord / 4: no square root where every
+        // rotation of the block is under 120 degrees (x <= 0.5), the usual case.
+        const block z = 0.25f * chord;
+        if (!any_lane_above(z, 0.25f)) {
+            const block asin_over_x = asin_polynomial(z) * z + 1.0f;
+            acc += (16.0f * weight) * (z * asin_over_x.square());
+            return;
+        }
+    }
     const block half_chord = (0.5f * chord.sqrt()).min(1.0f);
     add_measured<kind>(acc, weight, 4.0f * asin_unit(half_chord), f);
 }
@@ -281,75 +306,96 @@ class tile_kernel {
         return prefix(r + window.hi, c + window.hi) - prefix(r + window.lo - 1, c + window.lo - 1);
     }
 
-    /// Fills the alignment of columns [j0, j1); the rest of the block gets the identity.
-    void align_row(row_alignment& align_, int i, int j0, int j1) const {
+    using wide = Eigen::Array<double, block_width, 1>;
+    using wide_map = Eigen::Map<const wide>;
+
+    /// A block's window sums (floor_sums, one lane per column), in double: they cancel heavily.
+    struct block_sums {
+        wide w, x, z, xb, zb, dot, cross;
+    };
+
+    /// Fills the alignment of columns [j0, j1); the rest of the block gets the identity. Both the
+    /// block's sums, whole or column by column, go through one solve, so that a pair's alignment
+    /// does not depend on the block it is solved in (nor its score on the tile's bounds).
+    void align_row(row_alignment& align, int i, int j0, int j1) const {
         const bool full_windows = i >= h_ && i + h_ < a_.frames && j0 >= h_ && j1 + h_ <= b_.frames;
-        if (full_windows && j1 - j0 == block_width) {
-            align_block(align_, i, j0);
-            return;
-        }
-        for (int c = j1 - j0; c < block_width; ++c) {
-            align_.cos[c] = align_.half_cos[c] = 1;
-            align_.sin[c] = align_.half_sin[c] = align_.x0[c] = align_.z0[c] = 0;
-        }
-        const double weight_per_frame = a_.cloud_weights.sum();
-        for (int j = j0; j < j1; ++j) {
-            const auto window = detail::window_around(i, j, h_, a_.frames, b_.frames);
-            detail::floor_sums s;
-            s.w = window.count() * weight_per_frame;
-            s.x = a_.prefix_wx[i + window.hi + 1] - a_.prefix_wx[i + window.lo];
-            s.z = a_.prefix_wz[i + window.hi + 1] - a_.prefix_wz[i + window.lo];
-            s.xb = b_.prefix_wx[j + window.hi + 1] - b_.prefix_wx[j + window.lo];
-            s.zb = b_.prefix_wz[j + window.hi + 1] - b_.prefix_wz[j + window.lo];
-            s.dot = diagonal_sum(dot_, i, j, window);
-            s.cross = diagonal_sum(cross_, i, j, window);
-            const detail::floor_fit fit = detail::solve_floor_fit(s);
-            const int c = j - j0;
-            align_.cos[c] = static_cast<float>(fit.cos);
-            align_.sin[c] = static_cast<float>(fit.sin);
-            align_.x0[c] = static_cast<float>(fit.x0);
-            align_.z0[c] = static_cast<float>(fit.z0);
-            // Half-angle formulas; theta in (-pi, pi] keeps cos(theta / 2) >= 0.
-            const double half_cos = std::sqrt(std::max(0.0, 0.5 * (1 + fit.cos)));
-            align_.half_cos[c] = static_cast<float>(half_cos);
-            align_.half_sin[c] = static_cast<float>(half_cos > 1e-6 ? fit.sin / (2 * half_cos) : 1.0);
-        }
+        solve_block(
+            full_windows && j1 - j0 == block_width ? block_window_sums(i, j0) : column_sums(i, j0, j1),
+            align);
     }
 
-    /// align_row for a whole block whose windows all hold 2h + 1 frame pairs: the same closed form
-    /// as solve_floor_fit, vectorized over the block's columns (in double, for the cancellation).
-    void align_block(row_alignment& align_, int i, int j0) const {
-        using wide = Eigen::Array<double, block_width, 1>;
-        using wide_map = Eigen::Map<const wide>;
-        const double w = (2 * h_ + 1) * a_.cloud_weights.sum();
-        const double x = a_.prefix_wx[i + h_ + 1] - a_.prefix_wx[i - h_];
-        const double z = a_.prefix_wz[i + h_ + 1] - a_.prefix_wz[i - h_];
-        const wide xb = wide_map(b_.prefix_wx.data() + j0 + h_ + 1) - wide_map(b_.prefix_wx.data() + j0 - h_);
-        const wide zb = wide_map(b_.prefix_wz.data() + j0 + h_ + 1) - wide_map(b_.prefix_wz.data() + j0 - h_);
+    /// The sums of a block whose windows all hold 2h + 1 frame pairs, vectorized over its columns.
+    block_sums block_window_sums(int i, int j0) const {
+        block_sums s;
+        s.w.setConstant((2 * h_ + 1) * a_.cloud_weights.sum());
+        s.x.setConstant(a_.prefix_wx[i + h_ + 1] - a_.prefix_wx[i - h_]);
+        s.z.setConstant(a_.prefix_wz[i + h_ + 1] - a_.prefix_wz[i - h_]);
+        s.xb = wide_map(b_.prefix_wx.data() + j0 + h_ + 1) - wide_map(b_.prefix_wx.data() + j0 - h_);
+        s.zb = wide_map(b_.prefix_wz.data() + j0 + h_ + 1) - wide_map(b_.prefix_wz.data() + j0 - h_);
         const int r = i - row0_ + 1, c = j0 - col0_ + 1;
         const auto diagonal = [&](const prefix_matrix& prefix) {
             return wide_map(&prefix(r + h_, c + h_)) - wide_map(&prefix(r - h_ - 1, c - h_ - 1));
         };
-        const wide numerator = diagonal(cross_) - (x * zb - xb * z) / w;
-        const wide denominator = diagonal(dot_) - (x * xb + z * zb) / w;
-        const wide radius = (numerator.square() + denominator.square()).sqrt();
-        // Eigen's select() goes lane by lane, so the rare lanes it was for are mended after the
-        // vector formulas instead: no angle (identical or empty clouds) and half a turn exactly.
-        wide cos = denominator / radius, sin = numerator / radius;
-        if (any_lane_at_most(radius, 0.0))
+        s.dot = diagonal(dot_);
+        s.cross = diagonal(cross_);
+        return s;
+    }
+
+    /// The sums column by column, each window clipped to the clips; columns from j1 on are empty
+    /// (weight 1, sums 0: the identity).
+    block_sums column_sums(int i, int j0, int j1) const {
+        block_sums s;
+        s.w.setOnes();
+        for (wide* sum : {&s.x, &s.z, &s.xb, &s.zb, &s.dot, &s.cross}) sum->setZero();
+        const double weight_per_frame = a_.cloud_weights.sum();
+        for (int j = j0; j < j1; ++j) {
+            const auto window = detail::window_around(i, j, h_, a_.frames, b_.frames);
+            const int c = j - j0;
+            s.w[c] = window.count() * weight_per_frame;
+            s.x[c] = a_.prefix_wx[i + window.hi + 1] - a_.prefix_wx[i + window.lo];
+            s.z[c] = a_.prefix_wz[i + window.hi + 1] - a_.prefix_wz[i + window.lo];
+            s.xb[c] = b_.prefix_wx[j + window.hi + 1] - b_.prefix_wx[j + window.lo];
+            s.zb[c] = b_.prefix_wz[j + window.hi + 1] - b_.prefix_wz[j + window.lo];
+            s.dot[c] = diagonal_sum(dot_, i, j, window);
+            s.cross[c] = diagonal_sum(cross_, i, j, window);
+        }
+        return s;
+    }
+
+    /// The closed form of solve_floor_fit over a block's columns: the cancelling differences in
+    /// double (divided by the weight as one reciprocal), what follows from them in float (twice
+    /// the lanes).
+    static void solve_block(const block_sums& s, row_alignment& align) {
+        const wide per_weight = 1 / s.w;
+        const block numerator = (s.cross - (s.x * s.zb - s.xb * s.z) * per_weight).template cast<float>();
+        const block denominator = (s.dot - (s.x * s.xb + s.z * s.zb) * per_weight).template cast<float>();
+        const block radius = (numerator.square() + denominator.square()).sqrt();
+        block cos = denominator / radius, sin = numerator / radius;
+        // Half the yaw without cancelling: of cos(theta / 2)^2 = (radius + denominator) / (2 radius)
+        // and sin(theta / 2)^2 = (radius - denominator) / (2 radius), the larger has no cancellation
+        // (|denominator| added) and the smaller follows from their product, sin(theta) / 2. (1 + cos
+        // in float lost the half angle of yaws near half a turn, between clips going opposite ways.)
+        // theta in (-pi, pi] keeps cos(theta / 2) >= 0.
+        const block larger = ((radius + denominator.abs()) / (2 * radius)).sqrt();
+        const block smaller = numerator.abs() / (2 * radius * larger);
+        block half_cos = where_non_negative(denominator, larger, smaller);
+        const block half_sin_size = where_non_negative(denominator, smaller, larger);
+        block half_sin = where_non_negative(numerator, half_sin_size, -half_sin_size);
+        // Lanes with no angle (identical or empty clouds) are rare: mended after the vector
+        // formulas rather than blended into them.
+        if (any_lane_at_most(radius, 0.0f))
             for (int k = 0; k < block_width; ++k)
-                if (!(radius[k] > 0)) cos[k] = 1, sin[k] = 0;
-        const wide half_cos = (0.5 * (1 + cos)).max(0.0).sqrt();
-        wide half_sin = sin / (2 * half_cos);
-        if (any_lane_at_most(half_cos, 1e-6))
-            for (int k = 0; k < block_width; ++k)
-                if (!(half_cos[k] > 1e-6)) half_sin[k] = 1;
-        align_.cos = cos.template cast<float>();
-        align_.sin = sin.template cast<float>();
-        align_.x0 = ((x - xb * cos - zb * sin) / w).template cast<float>();
-        align_.z0 = ((z + xb * sin - zb * cos) / w).template cast<float>();
-        align_.half_cos = half_cos.template cast<float>();
-        align_.half_sin = half_sin.template cast<float>();
+                if (!(radius[k] > 0)) cos[k] = half_cos[k] = 1, sin[k] = half_sin[k] = 0;
+        const block mean_x = (s.x * per_weight).template cast<float>();
+        const block mean_z = (s.z * per_weight).template cast<float>();
+        const block mean_xb = (s.xb * per_weight).template cast<float>();
+        const block mean_zb = (s.zb * per_weight).template cast<float>();
+        align.cos = cos;
+        align.sin = sin;
+        align.x0 = mean_x - mean_xb * cos - mean_zb * sin;
+        align.z0 = mean_z + mean_xb * sin - mean_zb * cos;
+        align.half_cos = half_cos;
+        align.half_sin = half_sin;
     }
 
     /// Positions (moved by the whole alignment) or velocities (turned only) of A's frames
@@ -476,46 +522,57 @@ void check_comparable(const frame_features& a, const frame_features& b) {
         throw input_error(b.name, "its features were built for another metric than " + a.name + "'s");
 }
 
-void score_tiles(const frame_features& a, const frame_features& b, const scoring_options& options,
-                 const tile_visitor& visit) {
-    check_comparable(a, b);
+void score_tiles(std::span<const clip_pair> pairs, const scoring_options& options,
+                 const pair_tile_visitor& visit) {
+    for (const auto& pair : pairs) check_comparable(*pair.a, *pair.b);
     const int halo = std::max(0, options.halo);
     const int size = options.tile_size > 0 ? options.tile_size : fitting_tile_size(halo);
-    const int tile_rows = (a.frames + size - 1) / size;
-    const int tile_cols = (b.frames + size - 1) / size;
-    // A clip with itself, mirrored: the tiles on and above the diagonal stand for the rest.
-    const bool upper_only = options.mirror && &a == &b;
-    std::vector<std::pair<int, int>> tiles;
-    for (int r = 0; r < tile_rows; ++r)
-        for (int c = upper_only ? r : 0; c < tile_cols; ++c) tiles.emplace_back(r, c);
+    // Every pair's tiles in one list, pair by pair, so that short clips keep every worker busy.
+    struct tile_job {
+        std::size_t pair;
+        int row, col;
+    };
+    std::vector<tile_job> tiles;
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        // A clip with itself, mirrored: the tiles on and above the diagonal stand for the rest.
+        const bool upper_only = options.mirror && pairs[p].a == pairs[p].b;
+        const int tile_rows = (pairs[p].a->frames + size - 1) / size;
+        const int tile_cols = (pairs[p].b->frames + size - 1) / size;
+        for (int r = 0; r < tile_rows; ++r)
+            for (int c = upper_only ? r : 0; c < tile_cols; ++c) tiles.push_back({p, r, c});
+    }
     std::mutex visiting;
-    // A kernel and score buffers per worker, each on cache lines of its own.
+    // A kernel (for the pair of its last tile) and score buffers per worker, each on cache lines
+    // of its own.
     struct alignas(64) workspace {
-        tile_kernel kernel;
+        std::optional<tile_kernel> kernel;
+        std::size_t pair = 0;
         std::vector<float> scores, mirrored;
     };
-    const int workers = worker_count(tiles.size(), options.threads);
-    std::vector<workspace> spaces(static_cast<std::size_t>(workers), workspace{tile_kernel(a, b), {}, {}});
+    std::vector<workspace> spaces(static_cast<std::size_t>(worker_count(tiles.size(), options.threads)));
     parallel_for_workers(tiles.size(), options.threads, [&](int worker, std::size_t t) {
-        const auto [tile_row, tile_col] = tiles[t];
+        const tile_job& job = tiles[t];
+        const frame_features& a = *pairs[job.pair].a;
+        const frame_features& b = *pairs[job.pair].b;
         score_tile tile;
-        tile.core_row_begin = tile_row * size;
+        tile.core_row_begin = job.row * size;
         tile.core_row_end = std::min(a.frames, tile.core_row_begin + size);
-        tile.core_col_begin = tile_col * size;
+        tile.core_col_begin = job.col * size;
         tile.core_col_end = std::min(b.frames, tile.core_col_begin + size);
         tile.row_begin = std::max(0, tile.core_row_begin - halo);
         tile.row_end = std::min(a.frames, tile.core_row_end + halo);
         tile.col_begin = std::max(0, tile.core_col_begin - halo);
         tile.col_end = std::min(b.frames, tile.core_col_end + halo);
         workspace& space = spaces[static_cast<std::size_t>(worker)];
-        space.kernel.run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, space.scores);
-        const bool on_diagonal = upper_only && tile_row == tile_col;
+        if (!space.kernel || space.pair != job.pair) space.kernel.emplace(a, b), space.pair = job.pair;
+        space.kernel->run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, space.scores);
+        const bool on_diagonal = options.mirror && &a == &b && job.row == job.col;
         if (on_diagonal) mirror_upper_triangle(space.scores, tile.rows());
         tile.scores = space.scores;
         const bool also_mirrored = options.mirror && !on_diagonal;
         const auto visit_both = [&] {
-            visit(tile);
-            if (also_mirrored) visit(transposed(tile, space.mirrored));
+            visit(job.pair, tile);
+            if (also_mirrored) visit(job.pair, transposed(tile, space.mirrored));
         };
         if (options.concurrent_visits) {
             visit_both();
@@ -524,6 +581,12 @@ void score_tiles(const frame_features& a, const frame_features& b, const scoring
             visit_both();
         }
     });
+}
+
+void score_tiles(const frame_features& a, const frame_features& b, const scoring_options& options,
+                 const tile_visitor& visit) {
+    const clip_pair pair{&a, &b};
+    score_tiles(std::span(&pair, 1), options, [&](std::size_t, const score_tile& tile) { visit(tile); });
 }
 
 Eigen::MatrixXf score_block(const frame_features& a, const frame_features& b, int i0, int i1, int j0,

@@ -223,25 +223,33 @@ class pair_direction {
     std::unique_ptr<score_histogram> self_histogram_;  ///< a clip with itself only: 40 KiB
 };
 
-/// Scores clip a against clip b once and searches both directions, a to b and b to a, with the
-/// same threshold (the rules' thresholds are symmetric): the scores of b to a are a to b's
-/// transposed. Returns a to b's search, then b to a's unless a is b.
-std::vector<pair_search> search_pair(std::span<const frame_features> clips, int ca, int cb,
-                                     std::optional<double> threshold, pair_search_context& context,
-                                     std::mutex& merging) {
-    std::vector<pair_direction> directions;
-    directions.reserve(2);
-    directions.emplace_back(clips, ca, cb, threshold, context.options);
-    if (ca != cb) directions.emplace_back(clips, cb, ca, threshold, context.options);
+/// Scores each clip pair (a, b) of `pairs` once and searches both directions, a to b and b to a,
+/// with the pair's threshold (the rules' thresholds are symmetric): the scores of b to a are a to
+/// b's transposed. All pairs' tiles share the workers. Returns per pair a to b's search, then
+/// b to a's unless a is b.
+std::vector<std::vector<pair_search>> search_pairs(
+    std::span<const frame_features> clips, const std::vector<std::pair<int, int>>& pairs,
+    const std::function<std::optional<double>(int, int)>& threshold, pair_search_context& context,
+    std::mutex& merging) {
+    std::vector<std::vector<pair_direction>> directions(pairs.size());
+    std::vector<clip_pair> scored;
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const auto [ca, cb] = pairs[p];
+        directions[p].reserve(2);
+        directions[p].emplace_back(clips, ca, cb, threshold(ca, cb), context.options);
+        if (ca != cb) directions[p].emplace_back(clips, cb, ca, threshold(ca, cb), context.options);
+        scored.push_back({&clips[ca], &clips[cb]});
+    }
     const scoring_options scoring{.threads = context.options.threads,
                                   .halo = context.options.radius,
                                   .concurrent_visits = true,
                                   .mirror = true};
-    score_tiles(clips[ca], clips[cb], scoring, [&](const score_tile& tile) {
-        directions[tile.transposed && ca != cb ? 1 : 0].add(tile, context, merging);
+    score_tiles(scored, scoring, [&](std::size_t p, const score_tile& tile) {
+        directions[p][tile.transposed && directions[p].size() == 2 ? 1 : 0].add(tile, context, merging);
     });
-    std::vector<pair_search> found;
-    for (auto& direction : directions) found.push_back(direction.finish());
+    std::vector<std::vector<pair_search>> found(pairs.size());
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+        for (auto& direction : directions[p]) found[p].push_back(direction.finish());
     return found;
 }
 
@@ -276,14 +284,18 @@ transition_search_result find_transition_candidates(std::span<const frame_featur
     // Each clip against itself first: the relative rule needs every clip's self score before it
     // can threshold a pair of two clips.
     result.self_scores.resize(count);
+    std::vector<std::pair<int, int>> selves;
+    for (int c = 0; c < count; ++c) selves.emplace_back(c, c);
+    auto self_searches = search_pairs(
+        clips, selves, [&](int, int) { return absolute; }, context, merging);
     for (int c = 0; c < count; ++c) {
-        pairs[pair_index(c, c)] = std::move(search_pair(clips, c, c, absolute, context, merging).front());
+        auto& self = pairs[pair_index(c, c)];
+        self = std::move(self_searches[c].front());
         // A clip that repeats itself exactly (a hand-made loop) scores 0 one cycle apart; its
         // scale is then a small part of how different its own frames are from each other.
-        const double self = median_of_finite(pairs[pair_index(c, c)].band_minimum);
-        result.self_scores[c] =
-            std::isnan(self) ? self : std::max(self, loop_floor * pairs[pair_index(c, c)].median_score);
-        pairs[pair_index(c, c)].band_minimum = {};
+        const double band = median_of_finite(self.band_minimum);
+        result.self_scores[c] = std::isnan(band) ? band : std::max(band, loop_floor * self.median_score);
+        self.band_minimum = {};
     }
     std::vector<double> scale = result.self_scores;
     if (options.rule == threshold_rule::relative) {
@@ -300,12 +312,15 @@ transition_search_result find_transition_candidates(std::span<const frame_featur
             return options.relative_threshold * std::max(scale[ca], scale[cb]);
         return absolute;
     };
+    std::vector<std::pair<int, int>> others;
     for (int ca = 0; ca < count; ++ca)
-        for (int cb = ca + 1; cb < count; ++cb) {
-            auto both = search_pair(clips, ca, cb, pair_threshold(ca, cb), context, merging);
-            pairs[pair_index(ca, cb)] = std::move(both[0]);
-            pairs[pair_index(cb, ca)] = std::move(both[1]);
-        }
+        for (int cb = ca + 1; cb < count; ++cb) others.emplace_back(ca, cb);
+    auto both_ways = search_pairs(clips, others, pair_threshold, context, merging);
+    for (std::size_t p = 0; p < others.size(); ++p) {
+        const auto [ca, cb] = others[p];
+        pairs[pair_index(ca, cb)] = std::move(both_ways[p][0]);
+        pairs[pair_index(cb, ca)] = std::move(both_ways[p][1]);
+    }
 
     const double global = options.rule == threshold_rule::percentile
                               ? context.histogram.percentile(options.percentile)

@@ -161,6 +161,27 @@ int main(int argc, char** argv) {
         }
     }
 
+    // Where a pair's time goes: each term alone against all three (square F, one thread). Each
+    // term alone still pays the alignment and the tile's cross products, so the shared part is
+    // what the three alone exceed the whole by.
+    std::printf("\nwhere the time goes, square, A x B, one thread: ns per pair\n");
+    {
+        const auto ns_per_pair = [&](double angles, double positions, double velocities) {
+            motion::metric m;
+            m.angles.coefficient = angles, m.positions.coefficient = positions;
+            m.velocities.coefficient = velocities;
+            const auto fa = motion::make_features(a, m), fb = motion::make_features(b, m);
+            double checksum = 0;
+            return 1e9 / fast_rate(fa, fb, 1, checksum);
+        };
+        const double all = ns_per_pair(1, 1, 0.1), angles = ns_per_pair(1, 0, 0);
+        const double positions = ns_per_pair(0, 1, 0), velocities = ns_per_pair(0, 0, 0.1);
+        const double shared = std::max(0.0, (angles + positions + velocities - all) / 2);
+        std::printf("%-12s %8.1f\n%-12s %8.1f\n%-12s %8.1f\n%-12s %8.1f\n%-12s %8.1f\n", "all terms", all,
+                    "angles", angles - shared, "positions", positions - shared, "velocities",
+                    velocities - shared, "shared", shared);
+    }
+
     // The builder scores tiles with a halo of one frame for its local minima: 64-frame cores made
     // every row 66 columns wide, a wide block and a narrow one; its own choice fills whole blocks.
     std::printf("\nthe builder's tiles (halo 1), square, A x B: pairs of the cores per second\n");

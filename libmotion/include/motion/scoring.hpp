@@ -58,6 +58,22 @@ using tile_visitor = std::function<void(const score_tile&)>;
 void score_tiles(const frame_features& a, const frame_features& b, const scoring_options& options,
                  const tile_visitor& visit);
 
+/// Two clips to score against each other, A (rows) and B (columns); the same object twice for a
+/// clip with itself.
+struct clip_pair {
+    const frame_features* a = nullptr;
+    const frame_features* b = nullptr;
+};
+
+/// Called once per tile with the index of its pair, as tile_visitor.
+using pair_tile_visitor = std::function<void(std::size_t pair, const score_tile&)>;
+
+/// score_tiles for many clip pairs at once: all their tiles dealt out to one set of workers,
+/// so that short clips keep every core busy (a pair of 200-frame clips is a handful of tiles).
+/// Each pair's tiles are the same as score_tiles gives it alone.
+void score_tiles(std::span<const clip_pair> pairs, const scoring_options& options,
+                 const pair_tile_visitor& visit);
+
 /// All scores as an a.frames x b.frames matrix (row i: frame i of A).
 Eigen::MatrixXf score_matrix(const frame_features& a, const frame_features& b,
                              const scoring_options& options = {});
