@@ -189,7 +189,12 @@ struct walk_state {
     /// The travel every heading_stride frames over the last half second, oldest first once
     /// full: the way the walk goes.
     static constexpr int samples = 16;
-    std::array<Eigen::Vector2d, samples> recent{};
+    // Filled with zeros: Eigen's vectors start uninitialized, even value-initialized in an array.
+    std::array<Eigen::Vector2d, samples> recent = [] {
+        std::array<Eigen::Vector2d, samples> zeros;
+        zeros.fill(Eigen::Vector2d::Zero());
+        return zeros;
+    }();
     int recorded = 0;
 
     void record(const Eigen::Vector2d& p) {

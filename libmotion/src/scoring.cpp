@@ -113,6 +113,38 @@ inline block asin_unit(const block& a) {
     return big.select(static_cast<float>(std::numbers::pi / 2) - 2.0f * p, p);
 }
 
+/// 2^t for t <= 127, lane by lane: Cephes' exp2f polynomial on t's fraction (relative error under
+/// 2e-7) scaled by 2^round(t), in one instruction with AVX-512. Eigen's exp takes twice the
+/// operations (two clamps and a general ldexp); it was most of sigmoid F's cost.
+inline block exp2_block(const block& t) {
+    namespace simd = Eigen::internal;
+    using packet = simd::packet_traits<float>::type;
+    constexpr int size = static_cast<int>(sizeof(packet) / sizeof(float));
+    block out;
+    for (int k = 0; k < block_width; k += size) {
+#ifdef __AVX512F__
+        const packet exponent = simd::pmin(simd::ploadu<packet>(t.data() + k), simd::pset1<packet>(127.0f));
+#else
+        const packet exponent =
+            simd::pmax(simd::pmin(simd::ploadu<packet>(t.data() + k), simd::pset1<packet>(127.0f)),
+                       simd::pset1<packet>(-126.0f));
+#endif
+        const packet whole = simd::pfloor(simd::padd(exponent, simd::pset1<packet>(0.5f)));
+        const packet x = simd::psub(exponent, whole);  // in [-0.5, 0.5)
+        packet p = simd::pset1<packet>(1.535336188319500e-4f);
+        for (const float c : {1.339887440266574e-3f, 9.618437357674640e-3f, 5.550332471162809e-2f,
+                              2.402264791363012e-1f, 6.931472028550421e-1f})
+            p = simd::pmadd(p, x, simd::pset1<packet>(c));
+        p = simd::pmadd(p, x, simd::pset1<packet>(1.0f));
+#ifdef __AVX512F__
+        simd::pstoreu(out.data() + k, _mm512_scalef_ps(p, whole));  // underflows to 0 far below -126
+#else
+        simd::pstoreu(out.data() + k, simd::pldexp(p, whole));
+#endif
+    }
+    return out;
+}
+
 /// acc += weight * F(x) for differences x >= 0; F's kind is fixed at compile time, so the loops
 /// over points carry no branch on it.
 template <measure_kind kind>
@@ -122,7 +154,9 @@ inline void add_measured(block& acc, float weight, const block& x, const measure
     else if constexpr (kind == measure_kind::abs)
         acc += weight * x;
     else if constexpr (kind == measure_kind::sigmoid)
-        acc += weight / (1.0f + (static_cast<float>(-f.s) * (x - static_cast<float>(f.c))).exp());
+        // exp(-s (x - c)) = 2^(x k + k0), one multiply-add.
+        acc += weight / (1.0f + exp2_block(x * static_cast<float>(-f.s * std::numbers::log2e) +
+                                           static_cast<float>(f.s * f.c * std::numbers::log2e)));
     else
         acc += weight * (static_cast<float>(f.n) * x.log()).exp();  // log 0 = -inf: 0
 }
