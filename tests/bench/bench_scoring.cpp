@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <motion/bvh.hpp>
 #include <motion/scoring.hpp>
+#include <mutex>
 #include <thread>
 
 #include "../reference_metric.hpp"
@@ -33,12 +34,17 @@ double peak_rss_mib() {
 double fast_rate(const motion::frame_features& a, const motion::frame_features& b, int threads,
                  double& checksum, motion::scoring_options options = {}) {
     options.threads = threads;
+    options.concurrent_visits = true;  // as the graph builder visits: each tile's sum outside the lock
     double best = 0;
+    std::mutex adding;
     for (int repeat = 0; repeat < 5; ++repeat) {
         checksum = 0;
         const auto start = std::chrono::steady_clock::now();
         motion::score_tiles(a, b, options, [&](const motion::score_tile& tile) {
-            for (const float s : tile.scores) checksum += s;
+            double sum = 0;
+            for (const float s : tile.scores) sum += s;
+            const std::lock_guard lock(adding);
+            checksum += sum;
         });
         best = std::max(best, static_cast<double>(a.frames) * b.frames / seconds_since(start));
     }
@@ -95,18 +101,20 @@ double fma_peak() {
 /// (libmotion/src/scoring.cpp): an add, multiply, compare, min, square root or divide counts 1, a
 /// fused multiply-add 2. Per point: positions 18 (turn 6, move and subtract 5, squared length 5,
 /// weighted sum 2), velocities 16; per joint 32 (chord 11, square root and clamp 3, asin 13, the
-/// rest 5), the pelvis 12 more for its turn; the alignment 30 per pair. F's own work per value:
+/// rest 5), 27 for square F (no square root or clamp: the squared asin from the squared chord),
+/// the pelvis 12 more for its turn; the alignment 30 per pair. F's own work per value:
 /// none for square and abs, an exp and a divide for sigmoid (~25), a log and an exp for power
 /// (~45); all but square take a square root of each point's squared distance.
 double flops_per_pair(const motion::frame_features& f, motion::measure_kind kind) {
     using motion::measure_kind;
     const double f_work = kind == measure_kind::sigmoid ? 25 : kind == measure_kind::power ? 45 : 0;
     const double root = kind == measure_kind::square ? 0 : 1;
+    const double joint = kind == measure_kind::square ? 27 : 32;
     const auto count = [](const auto& v) { return static_cast<double>(v.size()); };
     const bool pelvis = f.pelvis_weight > 0;
     return (18 + root + f_work) * count(f.positions.points) +
            (16 + root + f_work) * count(f.velocities.points) +
-           (32 + f_work) * (count(f.local_rotations.joints) + (pelvis ? 1 : 0)) + (pelvis ? 12 : 0) + 30;
+           (joint + f_work) * (count(f.local_rotations.joints) + (pelvis ? 1 : 0)) + (pelvis ? 12 : 0) + 30;
 }
 
 motion::clip repeated(const motion::clip& c, int times) {
@@ -180,6 +188,19 @@ int main(int argc, char** argv) {
         std::printf("%-12s %8.1f\n%-12s %8.1f\n%-12s %8.1f\n%-12s %8.1f\n%-12s %8.1f\n", "all terms", all,
                     "angles", angles - shared, "positions", positions - shared, "velocities",
                     velocities - shared, "shared", shared);
+    }
+
+    // Two threads against one where the work is long enough to share: the pairs above take a
+    // millisecond, about what starting the second thread costs here.
+    std::printf("\ntwo threads against one, square, A x B each repeated 4 times (%d x %d frames)\n",
+                4 * a.frames, 4 * b.frames);
+    {
+        const motion::metric m;
+        const auto fa = motion::make_features(repeated(a, 4), m),
+                   fb = motion::make_features(repeated(b, 4), m);
+        double checksum = 0;
+        const double one = fast_rate(fa, fb, 1, checksum), two = fast_rate(fa, fb, 2, checksum);
+        std::printf("1 thread %.3g pairs/s, 2 threads %.3g pairs/s: x %.2f\n", one, two, two / one);
     }
 
     // The builder scores tiles with a halo of one frame for its local minima: 64-frame cores made
