@@ -113,9 +113,10 @@ inline block asin_unit(const block& a) {
     return big.select(static_cast<float>(std::numbers::pi / 2) - 2.0f * p, p);
 }
 
-/// 2^t for t <= 127, lane by lane: Cephes' exp2f polynomial on t's fraction (relative error under
-/// 2e-7) scaled by 2^round(t), in one instruction with AVX-512. Eigen's exp takes twice the
-/// operations (two clamps and a general ldexp); it was most of sigmoid F's cost.
+/// 2^t for t <= 127, lane by lane (0, or about 1e-38 without AVX-512, far below -126 and for
+/// -inf): Cephes' exp2f polynomial on t's fraction (relative error under 2e-7) scaled by
+/// 2^round(t), in one instruction with AVX-512. Eigen's exp takes twice the operations (a
+/// general ldexp); it was most of sigmoid F's cost.
 inline block exp2_block(const block& t) {
     namespace simd = Eigen::internal;
     using packet = simd::packet_traits<float>::type;
@@ -123,12 +124,13 @@ inline block exp2_block(const block& t) {
     block out;
     for (int k = 0; k < block_width; k += size) {
 #ifdef __AVX512F__
-        const packet exponent = simd::pmin(simd::ploadu<packet>(t.data() + k), simd::pset1<packet>(127.0f));
+        constexpr float lowest = -150;  // scalef gives 0 from 2^-150 down
 #else
+        constexpr float lowest = -126;  // the least normal float: below, pldexp would not give 0
+#endif
         const packet exponent =
             simd::pmax(simd::pmin(simd::ploadu<packet>(t.data() + k), simd::pset1<packet>(127.0f)),
-                       simd::pset1<packet>(-126.0f));
-#endif
+                       simd::pset1<packet>(lowest));
         const packet whole = simd::pfloor(simd::padd(exponent, simd::pset1<packet>(0.5f)));
         const packet x = simd::psub(exponent, whole);  // in [-0.5, 0.5)
         packet p = simd::pset1<packet>(1.535336188319500e-4f);
@@ -145,6 +147,38 @@ inline block exp2_block(const block& t) {
     return out;
 }
 
+/// log2(x) for x >= 0 (-inf for 0), lane by lane. With AVX-512: the exponent and mantissa in an
+/// instruction each, and Cephes' logf polynomial on the mantissa in [sqrt(1/2), sqrt(2))
+/// (relative error about 1e-7); Eigen's log otherwise.
+inline block log2_block(const block& x) {
+#ifdef __AVX512F__
+    block out;
+    for (int k = 0; k < block_width; k += 16) {
+        const __m512 value = _mm512_loadu_ps(x.data() + k);
+        __m512 mantissa = _mm512_getmant_ps(value, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_src);
+        __m512 exponent = _mm512_getexp_ps(value);  // -inf for 0
+        const __mmask16 high =
+            _mm512_cmp_ps_mask(mantissa, _mm512_set1_ps(std::numbers::sqrt2_v<float>), _CMP_GT_OQ);
+        mantissa = _mm512_mask_mul_ps(mantissa, high, mantissa, _mm512_set1_ps(0.5f));
+        exponent = _mm512_mask_add_ps(exponent, high, exponent, _mm512_set1_ps(1.0f));
+        const __m512 u = _mm512_sub_ps(mantissa, _mm512_set1_ps(1.0f));
+        __m512 p = _mm512_set1_ps(7.0376836292e-2f);
+        for (const float c : {-1.1514610310e-1f, 1.1676998740e-1f, -1.2420140846e-1f, 1.4249322787e-1f,
+                              -1.6668057665e-1f, 2.0000714765e-1f, -2.4999993993e-1f, 3.3333331174e-1f})
+            p = _mm512_fmadd_ps(p, u, _mm512_set1_ps(c));
+        // ln(1 + u) = u - u^2 / 2 + u^3 P(u)
+        const __m512 u2 = _mm512_mul_ps(u, u);
+        const __m512 ln = _mm512_add_ps(
+            u, _mm512_fmadd_ps(_mm512_mul_ps(u2, u), p, _mm512_mul_ps(_mm512_set1_ps(-0.5f), u2)));
+        _mm512_storeu_ps(out.data() + k,
+                         _mm512_fmadd_ps(ln, _mm512_set1_ps(std::numbers::log2e_v<float>), exponent));
+    }
+    return out;
+#else
+    return x.log() * std::numbers::log2e_v<float>;
+#endif
+}
+
 /// acc += weight * F(x) for differences x >= 0; F's kind is fixed at compile time, so the loops
 /// over points carry no branch on it.
 template <measure_kind kind>
@@ -158,7 +192,7 @@ inline void add_measured(block& acc, float weight, const block& x, const measure
         acc += weight / (1.0f + exp2_block(x * static_cast<float>(-f.s * std::numbers::log2e) +
                                            static_cast<float>(f.s * f.c * std::numbers::log2e)));
     else
-        acc += weight * (static_cast<float>(f.n) * x.log()).exp();  // log 0 = -inf: 0
+        acc += weight * exp2_block(static_cast<float>(f.n) * log2_block(x));  // log 0 = -inf: 0
 }
 
 /// acc += weight * F(sqrt(squared)), skipping the square root where F does not need it. Takes
@@ -170,7 +204,7 @@ inline void add_measured_squared(block& acc, float weight, const Eigen::ArrayBas
     if constexpr (kind == measure_kind::square)
         acc += weight * squared;
     else if constexpr (kind == measure_kind::power)
-        acc += weight * (static_cast<float>(0.5 * f.n) * squared.log()).exp();
+        acc += weight * exp2_block(static_cast<float>(0.5 * f.n) * log2_block(squared));
     else
         add_measured<kind>(acc, weight, block(squared.sqrt()), f);
 }
