@@ -144,6 +144,11 @@ frame_features make_features(const clip& original, const metric& m) {
         out.prefix_wx[f + 1] = out.prefix_wx[f] + out.cloud_x.row(f).dot(out.cloud_weights);
         out.prefix_wz[f + 1] = out.prefix_wz[f] + out.cloud_z.row(f).dot(out.cloud_weights);
     }
+    const double cloud_weight = out.cloud_weights.sum();
+    out.centroid_x = out.cloud_x * out.cloud_weights / cloud_weight;
+    out.centroid_z = out.cloud_z * out.cloud_weights / cloud_weight;
+    out.centred_x = (out.cloud_x.colwise() - out.centroid_x).cast<float>();
+    out.centred_z = (out.cloud_z.colwise() - out.centroid_z).cast<float>();
     return out;
 }
 

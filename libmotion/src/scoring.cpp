@@ -1,4 +1,5 @@
 #include <array>
+#include <cmath>
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>
 #include <motion/resample.hpp>
@@ -8,6 +9,10 @@
 #include <optional>
 
 #include "floor_fit.hpp"
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 // Flattening inlines every call into the group kernel. Under AddressSanitizer, where speed does not
 // matter, GCC took over ten minutes to instrument the flattened function.
@@ -76,6 +81,26 @@ bool any_lane_above(const Eigen::Array<Scalar, lanes, 1>& a, Scalar limit) {
 template <class Scalar, int lanes>
 bool any_lane_at_most(const Eigen::Array<Scalar, lanes, 1>& a, Scalar limit) {
     return any_lane<false>(a, limit);
+}
+
+/// The correctly rounded square root, lane by lane: Eigen's (with EIGEN_FAST_MATH, its default)
+/// is an estimate off by a bit or two, and the alignment needs sqrt(d^2) = |d| to the bit, so
+/// that identical clouds align with cos = 1 exactly and a frame scores 0 against itself.
+inline block exact_sqrt(const block& x) {
+    block out;
+#if defined(__AVX512F__)
+    for (int k = 0; k < block_width; k += 16)
+        _mm512_storeu_ps(out.data() + k, _mm512_sqrt_ps(_mm512_loadu_ps(x.data() + k)));
+#elif defined(__AVX__)
+    for (int k = 0; k < block_width; k += 8)
+        _mm256_storeu_ps(out.data() + k, _mm256_sqrt_ps(_mm256_loadu_ps(x.data() + k)));
+#elif defined(__SSE2__)
+    for (int k = 0; k < block_width; k += 4)
+        _mm_storeu_ps(out.data() + k, _mm_sqrt_ps(_mm_loadu_ps(x.data() + k)));
+#else
+    for (int k = 0; k < block_width; ++k) out[k] = std::sqrt(x[k]);
+#endif
+    return out;
 }
 
 /// Lane by lane `when` where `condition` >= 0, else `otherwise`, by vector blends (Eigen's
@@ -333,38 +358,96 @@ class tile_kernel {
     }
 
     /// Per frame pair of the tile and its window halo: sum_k w (x x' + z z') and sum_k w (x z' - x' z),
-    /// as two matrix products over [x z] (in double: the window's sums cancel heavily, and float
-    /// products would make a pair's score depend on its tile's bounds), then summed along
-    /// diagonals so any window's sum is two look-ups. Row and column 0 of the prefix matrices are
-    /// zeros, so a sum from the halo's first frame needs no special case.
+    /// then summed along diagonals so any window's sum is two look-ups. Each frame's sum is its
+    /// centred clouds' (a matrix product in float, over [x z]: the body's size, not the floor's)
+    /// plus its centroids' (in double, with the prefix sums: the window's sums cancel heavily).
+    /// Both depend on the frames alone, not on the tile's bounds. Row and column 0 of the prefix
+    /// matrices are zeros, so a sum from the halo's first frame needs no special case.
     void cross_products(int i0, int i1, int j0, int j1) {
         row0_ = std::max(0, i0 - h_);
         col0_ = std::max(0, j0 - h_);
         const int rows = std::min(a_.frames, i1 + h_) - row0_;
         const int cols = std::min(b_.frames, j1 + h_) - col0_;
-        const Eigen::Index points = a_.cloud_weights.size();
-        const auto w = a_.cloud_weights.asDiagonal();
-        a_dot_.resize(rows, 2 * points);
-        a_cross_.resize(rows, 2 * points);
-        b_dot_.resize(cols, 2 * points);
-        b_cross_.resize(cols, 2 * points);
-        a_dot_.leftCols(points).noalias() = a_.cloud_x.middleRows(row0_, rows) * w;
-        a_dot_.rightCols(points).noalias() = a_.cloud_z.middleRows(row0_, rows) * w;
-        a_cross_.leftCols(points) = a_dot_.leftCols(points);
-        a_cross_.rightCols(points) = -a_dot_.rightCols(points);
-        b_dot_ << b_.cloud_x.middleRows(col0_, cols), b_.cloud_z.middleRows(col0_, cols);
-        b_cross_ << b_.cloud_z.middleRows(col0_, cols), b_.cloud_x.middleRows(col0_, cols);
+        const int points = static_cast<int>(a_.cloud_weights.size());
+        // The weights' square roots on both sides, so that a frame's products with itself are
+        // symmetric to the bit: its cross product is then exactly 0, and so its score.
+        const auto root_w = a_.cloud_weights.cwiseSqrt().cast<float>().asDiagonal();
+        a_factor_.resize(rows, 2 * points);
+        a_factor_.leftCols(points).noalias() = a_.centred_x.middleRows(row0_, rows) * root_w;
+        a_factor_.rightCols(points).noalias() = a_.centred_z.middleRows(row0_, rows) * root_w;
+        // B's factor, [x z] by coordinate, frames along the rows, padded with zeros to whole blocks.
+        const int padded = (cols + block_width - 1) / block_width * block_width;
+        b_factor_.setZero(2 * points, padded);
+        b_factor_.topLeftCorner(points, cols) = (b_.centred_x.middleRows(col0_, cols) * root_w).transpose();
+        b_factor_.bottomLeftCorner(points, cols) =
+            (b_.centred_z.middleRows(col0_, cols) * root_w).transpose();
+        centred_dot_.resize(rows, padded);
+        centred_cross_.resize(rows, padded);
+        for (int r = 0; r < rows; r += group_rows) {
+            switch (std::min(group_rows, rows - r)) {
+                case 4:
+                    centred_products<4>(r);
+                    break;
+                case 3:
+                    centred_products<3>(r);
+                    break;
+                case 2:
+                    centred_products<2>(r);
+                    break;
+                default:
+                    centred_products<1>(r);
+            }
+        }
         for (prefix_matrix* prefix : {&dot_, &cross_}) {
             prefix->resize(rows + 1, cols + 1);
             prefix->row(0).setZero();
             prefix->col(0).setZero();
         }
-        dot_.bottomRightCorner(rows, cols).noalias() = a_dot_ * b_dot_.transpose();
-        cross_.bottomRightCorner(rows, cols).noalias() = a_cross_ * b_cross_.transpose();
+        const double weight = a_.cloud_weights.sum();
+        const auto bx = b_.centroid_x.segment(col0_, cols).transpose().array();
+        const auto bz = b_.centroid_z.segment(col0_, cols).transpose().array();
         // Row by row, each row adding the one above shifted by a column: whole vectors.
-        for (int r = 1; r <= rows; ++r) {
-            dot_.row(r).tail(cols) += dot_.row(r - 1).head(cols);
-            cross_.row(r).tail(cols) += cross_.row(r - 1).head(cols);
+        for (int r = 0; r < rows; ++r) {
+            const double ax = weight * a_.centroid_x[row0_ + r], az = weight * a_.centroid_z[row0_ + r];
+            dot_.row(r + 1).tail(cols).array() = dot_.row(r).head(cols).array() +
+                                                 centred_dot_.row(r).head(cols).cast<double>().array() +
+                                                 (ax * bx + az * bz);
+            cross_.row(r + 1).tail(cols).array() = cross_.row(r).head(cols).array() +
+                                                   centred_cross_.row(r).head(cols).cast<double>().array() +
+                                                   (ax * bz - az * bx);
+        }
+    }
+
+    /// Rows [r, r + rows) of the centred clouds' products, in blocks of columns: sum w (x x' + z z')
+    /// and sum w x z' - sum w z x' (the two sums apart, so that they cancel exactly for a frame
+    /// with itself), each summed over the points in order with fused multiply-adds: the same bits
+    /// whatever the tile's shape (Eigen's matrix products take other paths for other shapes,
+    /// and their last bits differ: a pair's score would then depend on its tile's bounds).
+    template <int rows>
+    MOTION_FLATTEN void centred_products(int r) {
+        namespace simd = Eigen::internal;
+        using packet = simd::packet_traits<float>::type;
+        constexpr int size = static_cast<int>(sizeof(packet) / sizeof(float));
+        const int points = static_cast<int>(a_factor_.cols() / 2);
+        for (int c = 0; c < b_factor_.cols(); c += size) {
+            // C arrays: std::array would drop the packet type's attributes.
+            packet dot[rows], x_by_z[rows], z_by_x[rows];
+            for_each_row<rows>([&](int q) { dot[q] = x_by_z[q] = z_by_x[q] = simd::pzero(packet{}); });
+            for (int p = 0; p < points; ++p) {
+                const packet bx = simd::ploadu<packet>(&b_factor_(p, c));
+                const packet bz = simd::ploadu<packet>(&b_factor_(points + p, c));
+                for_each_row<rows>([&](int q) {
+                    const packet ax = simd::pset1<packet>(a_factor_(r + q, p));
+                    const packet az = simd::pset1<packet>(a_factor_(r + q, points + p));
+                    dot[q] = simd::pmadd(az, bz, simd::pmadd(ax, bx, dot[q]));
+                    x_by_z[q] = simd::pmadd(ax, bz, x_by_z[q]);
+                    z_by_x[q] = simd::pmadd(az, bx, z_by_x[q]);
+                });
+            }
+            for_each_row<rows>([&](int q) {
+                simd::pstoreu(&centred_dot_(r + q, c), dot[q]);
+                simd::pstoreu(&centred_cross_(r + q, c), simd::psub(x_by_z[q], z_by_x[q]));
+            });
         }
     }
 
@@ -437,14 +520,14 @@ class tile_kernel {
         const wide per_weight = 1 / s.w;
         const block numerator = (s.cross - (s.x * s.zb - s.xb * s.z) * per_weight).template cast<float>();
         const block denominator = (s.dot - (s.x * s.xb + s.z * s.zb) * per_weight).template cast<float>();
-        const block radius = (numerator.square() + denominator.square()).sqrt();
+        const block radius = exact_sqrt(numerator.square() + denominator.square());
         block cos = denominator / radius, sin = numerator / radius;
         // Half the yaw without cancelling: of cos(theta / 2)^2 = (radius + denominator) / (2 radius)
         // and sin(theta / 2)^2 = (radius - denominator) / (2 radius), the larger has no cancellation
         // (|denominator| added) and the smaller follows from their product, sin(theta) / 2. (1 + cos
         // in float lost the half angle of yaws near half a turn, between clips going opposite ways.)
         // theta in (-pi, pi] keeps cos(theta / 2) >= 0.
-        const block larger = ((radius + denominator.abs()) / (2 * radius)).sqrt();
+        const block larger = exact_sqrt((radius + denominator.abs()) / (2 * radius));
         const block smaller = numerator.abs() / (2 * radius * larger);
         block half_cos = where_non_negative(denominator, larger, smaller);
         const block half_sin_size = where_non_negative(denominator, smaller, larger);
@@ -543,7 +626,8 @@ class tile_kernel {
     const frame_features& b_;
     const int h_;
     int row0_ = 0, col0_ = 0;
-    Eigen::MatrixXd a_dot_, a_cross_, b_dot_, b_cross_;  // the factors of cross_products
+    using float_matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    float_matrix a_factor_, b_factor_, centred_dot_, centred_cross_;  // of cross_products
     prefix_matrix dot_, cross_;
 };
 

@@ -51,6 +51,11 @@ struct frame_features {
     /// Prefix sums over frames of the weighted cloud coordinates: entry f is the sum over frames
     /// before f, so any window's sum is two look-ups.
     Eigen::VectorXd prefix_wx, prefix_wz;
+    /// Each frame's cloud about its own weighted centroid, in float, and the centroids: what the
+    /// tile kernel's matrix products take (about its centroid a frame spans the body, not the
+    /// floor walked, so float products keep their digits).
+    Eigen::MatrixXf centred_x, centred_z;
+    Eigen::VectorXd centroid_x, centroid_z;
 
     weighted_points positions;
     weighted_points velocities;
