@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <motion/input_error.hpp>
@@ -679,20 +680,37 @@ void score_tiles(std::span<const clip_pair> pairs, const scoring_options& option
     for (const auto& pair : pairs) check_comparable(*pair.a, *pair.b);
     const int halo = std::max(0, options.halo);
     const int size = options.tile_size > 0 ? options.tile_size : fitting_tile_size(halo);
-    // Every pair's tiles in one list, pair by pair, so that short clips keep every worker busy.
+    // Every pair's tiles numbered in one sequence, pair by pair, so that short clips keep every
+    // worker busy; a pair's first number is kept, not every tile (a large library has millions).
+    const auto tile_grid = [&](const clip_pair& pair) {
+        return std::pair{(pair.a->frames + size - 1) / size, (pair.b->frames + size - 1) / size};
+    };
+    // A clip with itself, mirrored: the tiles on and above the diagonal stand for the rest.
+    const auto upper_only = [&](const clip_pair& pair) { return options.mirror && pair.a == pair.b; };
+    std::vector<std::size_t> first_tile{0};
+    for (const auto& pair : pairs) {
+        const auto [rows, cols] = tile_grid(pair);
+        const auto count = upper_only(pair) ? static_cast<std::size_t>(rows) * (rows + 1) / 2
+                                            : static_cast<std::size_t>(rows) * cols;
+        first_tile.push_back(first_tile.back() + count);
+    }
     struct tile_job {
         std::size_t pair;
         int row, col;
     };
-    std::vector<tile_job> tiles;
-    for (std::size_t p = 0; p < pairs.size(); ++p) {
-        // A clip with itself, mirrored: the tiles on and above the diagonal stand for the rest.
-        const bool upper_only = options.mirror && pairs[p].a == pairs[p].b;
-        const int tile_rows = (pairs[p].a->frames + size - 1) / size;
-        const int tile_cols = (pairs[p].b->frames + size - 1) / size;
-        for (int r = 0; r < tile_rows; ++r)
-            for (int c = upper_only ? r : 0; c < tile_cols; ++c) tiles.push_back({p, r, c});
-    }
+    const auto job_of = [&](std::size_t t) {
+        const auto after = std::upper_bound(first_tile.begin(), first_tile.end(), t);
+        tile_job job{static_cast<std::size_t>(after - first_tile.begin()) - 1, 0, 0};
+        const auto [rows, cols] = tile_grid(pairs[job.pair]);
+        auto within = static_cast<int>(t - first_tile[job.pair]);
+        if (!upper_only(pairs[job.pair])) return tile_job{job.pair, within / cols, within % cols};
+        while (within >= rows - job.row) {  // row r holds rows - r tiles
+            within -= rows - job.row;
+            ++job.row;
+        }
+        job.col = job.row + within;
+        return job;
+    };
     std::mutex visiting;
     // A kernel (for the pair of its last tile) and score buffers per worker, each on cache lines
     // of its own.
@@ -701,9 +719,10 @@ void score_tiles(std::span<const clip_pair> pairs, const scoring_options& option
         std::size_t pair = 0;
         std::vector<float> scores, mirrored;
     };
-    std::vector<workspace> spaces(static_cast<std::size_t>(worker_count(tiles.size(), options.threads)));
-    parallel_for_workers(tiles.size(), options.threads, [&](int worker, std::size_t t) {
-        const tile_job& job = tiles[t];
+    const std::size_t tiles = first_tile.back();
+    std::vector<workspace> spaces(static_cast<std::size_t>(worker_count(tiles, options.threads)));
+    parallel_for_workers(tiles, options.threads, [&](int worker, std::size_t t) {
+        const tile_job job = job_of(t);
         const frame_features& a = *pairs[job.pair].a;
         const frame_features& b = *pairs[job.pair].b;
         score_tile tile;
