@@ -311,27 +311,35 @@ class tile_kernel {
         // Blocks outermost: a block of B's tracks stays in the first-level cache over all rows.
         for (int b0 = j0; b0 < j1; b0 += block_width) {
             const int b1 = std::min(j1, b0 + block_width);
-            for (int i = i0; i < i1; i += group_rows) {
-                float* first = out.data() + static_cast<std::ptrdiff_t>(i - i0) * cols + (b0 - j0);
-                switch (std::min(group_rows, i1 - i)) {
-                    case 4:
-                        score_group<4>(i, b0, b1, first, cols);
-                        break;
-                    case 3:
-                        score_group<3>(i, b0, b1, first, cols);
-                        break;
-                    case 2:
-                        score_group<2>(i, b0, b1, first, cols);
-                        break;
-                    default:
-                        score_group<1>(i, b0, b1, first, cols);
-                }
-            }
+            in_row_groups(i0, i1, [&]<int rows>(int i) {
+                score_group<rows>(i, b0, b1,
+                                  out.data() + static_cast<std::ptrdiff_t>(i - i0) * cols + (b0 - j0), cols);
+            });
         }
     }
 
   private:
-    static_assert(group_rows == 4, "run's dispatch lists the group sizes");
+    /// Calls body.template operator()<rows>(r) for r = begin, begin + group_rows, ... below end,
+    /// rows being the group's size: group_rows, and for the last group what is left.
+    template <class Body>
+    static void in_row_groups(int begin, int end, Body&& body) {
+        static_assert(group_rows == 4, "the dispatch lists the group sizes");
+        for (int r = begin; r < end; r += group_rows) {
+            switch (std::min(group_rows, end - r)) {
+                case 4:
+                    body.template operator()<4>(r);
+                    break;
+                case 3:
+                    body.template operator()<3>(r);
+                    break;
+                case 2:
+                    body.template operator()<2>(r);
+                    break;
+                default:
+                    body.template operator()<1>(r);
+            }
+        }
+    }
 
     /// Scores frames [i, i + rows) of A against columns [b0, b1) (one block from b0) into `out`,
     /// whose rows are `stride` floats apart. Flattened: every call inlined, so the group's
@@ -360,7 +368,7 @@ class tile_kernel {
 
     /// Per frame pair of the tile and its window halo: sum_k w (x x' + z z') and sum_k w (x z' - x' z),
     /// then summed along diagonals so any window's sum is two look-ups. Each frame's sum is its
-    /// centred clouds' (a matrix product in float, over [x z]: the body's size, not the floor's)
+    /// centred clouds' (products in float, over [x z]: the body's size, not the floor's)
     /// plus its centroids' (in double, with the prefix sums: the window's sums cancel heavily).
     /// Both depend on the frames alone, not on the tile's bounds. Row and column 0 of the prefix
     /// matrices are zeros, so a sum from the halo's first frame needs no special case.
@@ -384,21 +392,7 @@ class tile_kernel {
             (b_.centred_z.middleRows(col0_, cols) * root_w).transpose();
         centred_dot_.resize(rows, padded);
         centred_cross_.resize(rows, padded);
-        for (int r = 0; r < rows; r += group_rows) {
-            switch (std::min(group_rows, rows - r)) {
-                case 4:
-                    centred_products<4>(r);
-                    break;
-                case 3:
-                    centred_products<3>(r);
-                    break;
-                case 2:
-                    centred_products<2>(r);
-                    break;
-                default:
-                    centred_products<1>(r);
-            }
-        }
+        in_row_groups(0, rows, [&]<int group>(int r) { centred_products<group>(r); });
         for (prefix_matrix* prefix : {&dot_, &cross_}) {
             prefix->resize(rows + 1, cols + 1);
             prefix->row(0).setZero();
