@@ -28,6 +28,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyGLTF 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
 # Warnings for our own targets only, so that dependencies' headers stay quiet.

@@ -5,11 +5,12 @@ find_package(PNG REQUIRED)
 add_library(graphbuild_core STATIC
   heatmap.cpp
   inputs.cpp
+  motion_output.cpp
   progress.cpp
   tables.cpp
 )
 target_include_directories(graphbuild_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(graphbuild_core PUBLIC motion::motion PRIVATE nlohmann_json::nlohmann_json PNG::PNG
+target_link_libraries(graphbuild_core PUBLIC motion::motion CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json PNG::PNG
                       motion_warnings)
 
 add_executable(graphbuild
@@ -18,6 +19,7 @@ add_executable(graphbuild
   evaluate_command.cpp
   clip_commands.cpp
   experiment_commands.cpp
+  export_command.cpp
   fk_command.cpp
   info_command.cpp
   inspect_command.cpp

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "heatmap.hpp"
 #include "inputs.hpp"
+#include "motion_output.hpp"
 #include "options.hpp"
 #include "tables.hpp"
 
@@ -32,15 +33,18 @@ void add_period_command(CLI::App& app) {
         std::string file, metric, loop_out;
         bool json = false;
         double seam_seconds = 0.2;
+        motion::gltf_options gltf;
     };
     auto opts = std::make_shared<options>();
     auto* cmd = app.add_subcommand("period", "Find one period (gait cycle) of a cyclic motion");
     cmd->add_option("file", opts->file, "BVH file")->required();
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
     cmd->add_flag("--json", opts->json, "Print JSON");
-    cmd->add_option("--loop-out", opts->loop_out, "Write one period as a looping BVH clip, its seam blended");
+    cmd->add_option("--loop-out", opts->loop_out,
+                    "Write one period as a looping clip, its seam blended: BVH, or glTF (.glb, .gltf)");
     cmd->add_option("--seam-seconds", opts->seam_seconds, "Length of the loop's blended seam (default 0.2)")
         ->check(CLI::Range(0.0, 60.0));
+    add_gltf_options(cmd, opts->gltf);
     cmd->callback([opts] {
         motion::refuse_clobbering({opts->file, opts->metric}, {opts->loop_out});
         const motion::metric m = metric_from_option(opts->metric);
@@ -49,7 +53,10 @@ void add_period_command(CLI::App& app) {
         const motion::gait_period p = motion::find_period(f);
         if (!opts->loop_out.empty()) {
             const int seam = static_cast<int>(std::lround(opts->seam_seconds / f.frame_time));
-            motion::save_bvh(motion::loop_period(c, f, p, seam), opts->loop_out);
+            const motion::clip loop = motion::loop_period(c, f, p, seam);
+            motion::output_files outputs;
+            add_motion_output(outputs, opts->loop_out, loop, opts->gltf);
+            outputs.commit();
         }
         if (opts->json) {
             json j{{"file", opts->file},

@@ -7,6 +7,7 @@ namespace graphbuild {
 
 void add_info_command(CLI::App& app);
 void add_fk_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 void add_matrix_command(CLI::App& app);
 void add_build_command(CLI::App& app);
 void add_synth_command(CLI::App& app);

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     app.parse_complete_callback([&] { limits.max_file_bytes = max_file_mb << 20; });
     graphbuild::add_info_command(app);
     graphbuild::add_fk_command(app);
+    graphbuild::add_export_command(app);
     graphbuild::add_matrix_command(app);
     graphbuild::add_build_command(app);
     graphbuild::add_synth_command(app);

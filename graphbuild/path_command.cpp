@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "inputs.hpp"
+#include "motion_output.hpp"
 
 namespace graphbuild {
 
@@ -24,6 +25,7 @@ void add_path_command(CLI::App& app) {
         int start_frame = 0;
         bool no_foot_lock = false, json = false;
         motion::path_settings settings;
+        motion::gltf_options gltf;
     };
     auto opts = std::make_shared<options>();
     auto& s = opts->settings;
@@ -69,7 +71,9 @@ void add_path_command(CLI::App& app) {
     cmd->add_option("--clips-root", opts->clips_root, "Read the graph's clips from this folder");
     cmd->add_option("--log", opts->log, "Write what the walk played, segment by segment, as JSON");
     cmd->add_flag("--json", opts->json, "Print the report as JSON");
-    cmd->add_option("--out", opts->out, "BVH file to write (- for standard output)")->required();
+    cmd->add_option("--out", opts->out, "BVH file to write (- for standard output), or glTF: .glb, .gltf")
+        ->required();
+    add_gltf_options(cmd, opts->gltf);
     cmd->callback([opts] {
         auto& settings = opts->settings;
         if (opts->path.empty() && opts->goal.empty()) throw CLI::RequiredError("--path or --goal");
@@ -140,7 +144,7 @@ void add_path_command(CLI::App& app) {
             throw motion::settings_error(option == option_of.end() ? e.field() : option->second, e.message());
         }
         motion::output_files outputs;
-        outputs.add(opts->out, [&](std::ostream& out) { motion::write_bvh(r.walk.motion, out); });
+        add_motion_output(outputs, opts->out, r.walk.motion, opts->gltf);
         if (!opts->log.empty())
             outputs.add(opts->log,
                         [&](std::ostream& out) { motion::write_walk_log(r.walk.log, graph, out); });

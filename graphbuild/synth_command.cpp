@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "inputs.hpp"
+#include "motion_output.hpp"
 
 namespace graphbuild {
 
@@ -15,6 +16,7 @@ void add_synth_command(CLI::App& app) {
         std::string graph, out, log, clips_root, start_clip, fps;
         bool no_foot_lock = false;
         motion::synthesis_settings settings;
+        motion::gltf_options gltf;
     };
     auto opts = std::make_shared<options>();
     auto& s = opts->settings;
@@ -40,7 +42,9 @@ void add_synth_command(CLI::App& app) {
         "--clips-root", opts->clips_root,
         "Read the graph's clips from this folder (default: their sources, relative to the graph)");
     cmd->add_option("--log", opts->log, "Write what the walk played, segment by segment, as JSON");
-    cmd->add_option("--out", opts->out, "BVH file to write (- for standard output)")->required();
+    cmd->add_option("--out", opts->out, "BVH file to write (- for standard output), or glTF: .glb, .gltf")
+        ->required();
+    add_gltf_options(cmd, opts->gltf);
     cmd->callback([opts] {
         auto& settings = opts->settings;
         settings.foot_lock = !opts->no_foot_lock;
@@ -75,7 +79,7 @@ void add_synth_command(CLI::App& app) {
         const auto clips = motion::load_graph_clips(graph, opts->graph, opts->clips_root);
         const motion::synthesis_result walk = motion::synthesize(graph, clips, settings);
         motion::output_files outputs;
-        outputs.add(opts->out, [&](std::ostream& out) { motion::write_bvh(walk.motion, out); });
+        add_motion_output(outputs, opts->out, walk.motion, opts->gltf);
         if (!opts->log.empty())
             outputs.add(opts->log, [&](std::ostream& out) { motion::write_walk_log(walk.log, graph, out); });
         outputs.commit();

@@ -9,6 +9,7 @@ add_library(motion
   src/feet.cpp
   src/fitting.cpp
   src/foot_lock.cpp
+  src/gltf.cpp
   src/graph_builder.cpp
   src/graph_io.cpp
   src/graph_summary.cpp
@@ -55,7 +56,7 @@ if(MOTION_NATIVE)
 endif()
 # Boost.Graph is header-only for what the library uses (strongly connected components) and stays
 # out of the public headers, so users of the installed package need no Boost.
-target_link_libraries(motion PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads
+target_link_libraries(motion PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads TinyGLTF::TinyGLTF
                       $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:motion_warnings>)
 set_target_properties(motion PROPERTIES EXPORT_NAME motion POSITION_INDEPENDENT_CODE ON)
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Installs the build and test dependencies from Debian 12 packages, and puppeteer-core from npm
-# for the experiment page's browser test.
+# Installs the build and test dependencies from Debian 12 packages, and from npm puppeteer-core (the
+# experiment page's browser test), the Khronos glTF validator and three.js (the glTF checks).
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libboost-graph-dev nlohmann-json3-dev catch2 libcli11-dev libpng-dev
+          libtinygltf-dev
           python3 python3-jsonschema python3-numpy libjs-three chromium nodejs)
 as_root=()
 [ "$(id -u)" -eq 0 ] || as_root=(sudo)
@@ -14,4 +15,4 @@ command -v npm >/dev/null || "${as_root[@]}" apt-get install -y -qq --no-install
 # Node.js trusts its own CA list; a machine whose system store has more (a proxy's CA) needs them.
 (cd "$(dirname "$0")/../tests/browser" &&
     NODE_EXTRA_CA_CERTS=${NODE_EXTRA_CA_CERTS:-/etc/ssl/certs/ca-certificates.crt} npm ci --no-audit --no-fund --loglevel=error)
-echo "dependencies installed: ${packages[*]}, and puppeteer-core (tests/browser)"
+echo "dependencies installed: ${packages[*]}, and puppeteer-core, gltf-validator and three (tests/browser)"

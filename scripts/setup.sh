@@ -17,6 +17,8 @@ build/examples/make_walks "$demo/clips" >/dev/null
 "$graphbuild" synth "$demo/graph.json" --seconds 20 --seed 1 --out "$demo/walk.bvh" --log "$demo/walk.log.json"
 "$graphbuild" evaluate "$demo/walk.bvh" --log "$demo/walk.log.json" --reference "$demo/clips"
 "$graphbuild" info "$demo/walk.bvh"
+# The same walk as glTF 2.0, for Blender, game engines and three.js.
+"$graphbuild" export "$demo/walk.bvh" --out "$demo/walk.glb"
 # A walk that follows a path: 2 m ahead, a turn to the left (toward +X), 2 m along +X.
 printf '{"points": [[0, 0], [0, 200], [100, 370], [300, 470], [500, 470]]}\n' > "$demo/path.json"
 "$graphbuild" path "$demo/graph.json" --path "$demo/path.json" --out "$demo/path.bvh" --log "$demo/path.log.json"
@@ -28,5 +30,6 @@ echo "  graph.dot    the same for Graphviz (dot -Tsvg graph.dot > graph.svg)"
 echo "  heatmaps/    the frame-pair scores of each clip pair, transitions in red"
 echo "  walk.bvh     20 s synthesized by walking the graph (plays in Blender or three.js)"
 echo "  walk.log.json  what the walk played, segment by segment"
+echo "  walk.glb     the same walk as glTF 2.0 (docs/formats.md): drag it into Blender or https://gltf-viewer.donmccurdy.com"
 echo "  path.json    a path on the floor (docs/path.md), from (0, 0) to (500, 470) cm"
 echo "  path.bvh     a walk that follows it (the line above says where it ended); path.log.json, its log"

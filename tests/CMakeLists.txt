@@ -11,6 +11,7 @@ add_executable(unit_tests
   bvh_errors_test.cpp
   feet_test.cpp
   files_test.cpp
+  gltf_test.cpp
   kinematics_test.cpp
   metric_test.cpp
   minima_test.cpp
@@ -26,7 +27,8 @@ add_executable(unit_tests
   path_test.cpp
   fuzz_test.cpp
 )
-target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen nlohmann_json::nlohmann_json motion_warnings)
+target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
+                      motion_warnings)
 target_compile_definitions(unit_tests PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}"
                            MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus"
                            MOTION_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
@@ -55,6 +57,12 @@ add_test(NAME numpy_formulation_agrees
 add_test(NAME browser.experiment_page
   COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/experiment_test.mjs $<TARGET_FILE:graphbuild> ${MOTION_DATA_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/browser_work)
+
+# glTF exports of every kind of clip, and of synth, path and period, through the Khronos glTF
+# validator and three.js (npm packages from scripts/install-deps.sh).
+add_test(NAME gltf.validator_and_threejs
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/gltf_test.mjs $<TARGET_FILE:graphbuild> ${MOTION_DATA_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/gltf_work)
 
 # A separate CMake project that finds the installed package and links motion::motion.
 add_test(NAME package_consumer
