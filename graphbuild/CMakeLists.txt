@@ -1,7 +1,8 @@
 find_package(CLI11 REQUIRED)
-find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(cairo REQUIRED IMPORTED_TARGET GLOBAL cairo>=1.16)
 
-# What only the command line needs: progress bars, heatmap PNGs, clip tables.
+# What only the command line needs: progress bars, heatmaps (cairo), clip tables.
 add_library(graphbuild_core STATIC
   heatmap.cpp
   inputs.cpp
@@ -10,7 +11,7 @@ add_library(graphbuild_core STATIC
   tables.cpp
 )
 target_include_directories(graphbuild_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(graphbuild_core PUBLIC motion::motion CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json PNG::PNG
+target_link_libraries(graphbuild_core PUBLIC motion::motion CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json PkgConfig::cairo
                       motion_warnings)
 
 add_executable(graphbuild

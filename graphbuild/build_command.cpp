@@ -22,31 +22,44 @@
 namespace graphbuild {
 namespace {
 
-/// A heatmap PNG per clip pair, added to `outputs` (each scored when it is written).
-void add_heatmaps(motion::output_files& outputs, const std::filesystem::path& folder,
+/// A heatmap per clip pair, added to `outputs` (each scored when it is written): the pair's
+/// threshold as a contour, its candidates and its kept transitions.
+void add_heatmaps(motion::output_files& outputs, const std::filesystem::path& folder, figure_format format,
                   const std::vector<motion::clip>& clips, const motion::metric& metric,
                   const motion::graph_build_result& built, int threads) {
     auto features = std::make_shared<std::vector<motion::frame_features>>();
     for (const auto& c : clips) features->push_back(motion::make_features(c, metric));
     for (const auto& a : *features)
         for (const auto& b : *features) check_matrix_size(a, b);
-    auto marks = std::make_shared<std::map<std::pair<int, int>, heatmap_marks>>();
+    auto figures = std::make_shared<std::map<std::pair<int, int>, heatmap_figure>>();
+    for (std::size_t a = 0; a < features->size(); ++a)
+        for (std::size_t b = 0; b < features->size(); ++b) {
+            const auto& fa = (*features)[a];
+            const auto& fb = (*features)[b];
+            heatmap_figure& f = (*figures)[{static_cast<int>(a), static_cast<int>(b)}];
+            f.title = "transitions from " + fa.name + " to " + fb.name;
+            f.rows = frame_axis("from " + fa.name + ": frame, seconds", fa.frame_time);
+            f.columns = frame_axis("to " + fb.name + ": frame, seconds", fb.frame_time);
+            f.threshold = built.threshold(static_cast<int>(a), static_cast<int>(b));
+        }
     for (const auto& c : built.candidates)
-        (*marks)[{c.from_clip, c.to_clip}].minima.emplace_back(c.from_frame, c.to_frame);
+        (*figures)[{c.from_clip, c.to_clip}].candidates.emplace_back(c.from_frame, c.to_frame);
     for (const auto& t : built.graph.transitions)
-        (*marks)[{t.candidate.from_clip, t.candidate.to_clip}].transitions.emplace_back(
+        (*figures)[{t.candidate.from_clip, t.candidate.to_clip}].transitions.emplace_back(
             t.candidate.from_frame, t.candidate.to_frame);
     std::filesystem::create_directories(folder);
     for (std::size_t a = 0; a < features->size(); ++a)
         for (std::size_t b = 0; b < features->size(); ++b) {
             char name[48];
             std::snprintf(name, sizeof name, "%03zu_%03zu", a, b);
-            const auto path = folder / (std::string(name) + "_" + (*features)[a].name + "__" +
-                                        (*features)[b].name + ".png");
+            const auto path =
+                folder / (std::string(name) + "_" + (*features)[a].name + "__" + (*features)[b].name +
+                          (format == figure_format::svg ? ".svg" : ".png"));
             outputs.add(path, [=](std::ostream& out) {
-                write_heatmap_png(out,
-                                  motion::score_matrix((*features)[a], (*features)[b], {.threads = threads}),
-                                  (*marks)[{static_cast<int>(a), static_cast<int>(b)}]);
+                heatmap_figure& f = (*figures)[{static_cast<int>(a), static_cast<int>(b)}];
+                f.values = motion::score_matrix((*features)[a], (*features)[b], {.threads = threads});
+                write_heatmap(out, f, format);
+                f.values.resize(0, 0);  // one pair's scores in memory at a time
             });
         }
 }
@@ -82,7 +95,7 @@ void print_summary(const motion::graph_build_report& r) {
 void add_build_command(CLI::App& app) {
     struct options {
         std::vector<std::string> inputs;
-        std::string metric, out, dot, heatmaps;
+        std::string metric, out, dot, heatmaps, heatmap_format = "png";
         std::optional<double> threshold, percentile, relative;
         motion::graph_build_settings settings;
         bool no_bridges = false;
@@ -137,7 +150,9 @@ void add_build_command(CLI::App& app) {
                     "Fail unless the graph keeps at least this percent of the clips and of the frames");
     cmd->add_option("--out", opts->out, "Write the graph JSON here (default: standard output)");
     cmd->add_option("--dot", opts->dot, "Write the graph for Graphviz here");
-    cmd->add_option("--heatmaps", opts->heatmaps, "Write a heatmap PNG per clip pair into this folder");
+    cmd->add_option("--heatmaps", opts->heatmaps, "Write a heatmap per clip pair into this folder");
+    cmd->add_option("--heatmap-format", opts->heatmap_format, "png or svg (default png)")
+        ->check(CLI::IsMember({"png", "svg"}));
     cmd->add_option("--threads", s.threads, "Worker threads (default: all cores)");
     cmd->add_flag("--quiet", opts->quiet, "No progress or summary on standard error");
     cmd->callback([opts] {
@@ -202,7 +217,9 @@ void add_build_command(CLI::App& app) {
         if (!opts->dot.empty())
             outputs.add(opts->dot, [&](std::ostream& out) { motion::write_graph_dot(file.graph, out); });
         if (!opts->heatmaps.empty())
-            add_heatmaps(outputs, opts->heatmaps, clips, metric, built, settings.threads);
+            add_heatmaps(outputs, opts->heatmaps,
+                         opts->heatmap_format == "svg" ? figure_format::svg : figure_format::png, clips,
+                         metric, built, settings.threads);
         outputs.commit();
         if (!opts->quiet) {
             print_summary(file.report);

@@ -77,7 +77,7 @@ void add_period_command(CLI::App& app) {
 
 void add_compare_command(CLI::App& app) {
     struct options {
-        std::string a, b, metric, png;
+        std::string a, b, metric, png, svg;
         bool json = false;
         int slope_limit = 2;
     };
@@ -91,21 +91,35 @@ void add_compare_command(CLI::App& app) {
         ->check(CLI::Range(1, 1000));
     cmd->add_flag("--json", opts->json, "Print JSON");
     cmd->add_option("--png", opts->png, "Draw the periods' comparison grid with the curve on it");
+    cmd->add_option("--svg", opts->svg, "The same drawing as SVG");
     cmd->callback([opts] {
-        motion::refuse_clobbering({opts->a, opts->b, opts->metric}, {opts->png});
+        motion::refuse_clobbering({opts->a, opts->b, opts->metric}, {opts->png, opts->svg});
         const motion::metric m = metric_from_option(opts->metric);
         const auto fa = motion::make_features(motion::load_bvh(opts->a), m);
         const auto fb = motion::make_features(motion::load_bvh(opts->b), m);
         const auto r = motion::compare_clips(fa, fb, opts->slope_limit);
-        if (!opts->png.empty()) {
-            heatmap_marks marks;
-            for (const auto& [i, j] : r.curve)
-                marks.curve.emplace_back(i - r.period_a.start_frame, j - r.period_b.start_frame);
-            // Periods are short: draw each frame pair large enough to see the curve.
-            const int scale = std::max(1, 320 / static_cast<int>(std::max(r.grid.rows(), r.grid.cols())));
-            motion::write_file_atomically(
-                opts->png, [&](std::ostream& out) { write_heatmap_png(out, r.grid, marks, scale); });
-        }
+        heatmap_figure figure;
+        std::array<char, 32> distance{};
+        std::snprintf(distance.data(), distance.size(), "%.4g", r.distance);
+        figure.title =
+            "one period of each, and the best blending curve: distance " + std::string(distance.data());
+        figure.rows = frame_axis("A " + fa.name + ": frame, seconds", fa.frame_time, r.period_a.start_frame);
+        figure.columns =
+            frame_axis("B " + fb.name + ": frame, seconds", fb.frame_time, r.period_b.start_frame);
+        figure.values = r.grid;
+        // The curve runs once around both periods: into the grid modulo each period.
+        const auto into = [](int frame, const motion::gait_period& p) {
+            return ((frame - p.start_frame) % p.period_frames + p.period_frames) % p.period_frames;
+        };
+        for (const auto& [i, j] : r.curve) figure.curve.emplace_back(into(i, r.period_a), into(j, r.period_b));
+        motion::output_files outputs;
+        if (!opts->png.empty())
+            outputs.add(opts->png,
+                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::png); });
+        if (!opts->svg.empty())
+            outputs.add(opts->svg,
+                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::svg); });
+        outputs.commit();
         if (opts->json) {
             json j{{"a", opts->a},
                    {"b", opts->b},
@@ -129,7 +143,7 @@ void add_compare_command(CLI::App& app) {
 void add_distances_command(CLI::App& app) {
     struct options {
         std::vector<std::string> files;
-        std::string metric, csv;
+        std::string metric, csv, png, svg;
         bool json = false;
         int threads = 0;
     };
@@ -139,6 +153,8 @@ void add_distances_command(CLI::App& app) {
         ->required();
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
     cmd->add_option("--csv", opts->csv, "Write the table as CSV (a header row and column of names)");
+    cmd->add_option("--png", opts->png, "Draw the table as a labelled matrix");
+    cmd->add_option("--svg", opts->svg, "The same drawing as SVG");
     cmd->add_flag("--json", opts->json, "Print JSON");
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(0, 4096));
@@ -146,7 +162,7 @@ void add_distances_command(CLI::App& app) {
         const auto files = clip_files(opts->files);
         std::vector<std::filesystem::path> inputs(files.begin(), files.end());
         inputs.emplace_back(opts->metric);
-        motion::refuse_clobbering(inputs, {opts->csv});
+        motion::refuse_clobbering(inputs, {opts->csv, opts->png, opts->svg});
         const motion::metric m = metric_from_option(opts->metric);
         std::vector<motion::frame_features> features;
         std::vector<std::string> names;
@@ -155,8 +171,25 @@ void add_distances_command(CLI::App& app) {
             names.push_back(c.name);
         }
         const Eigen::MatrixXd table = motion::clip_distance_table(features, opts->threads);
-        if (!opts->csv.empty()) write_table_csv(opts->csv, names, table);
-        if (opts->json || opts->csv.empty())
+        heatmap_figure figure;
+        figure.title = "clip distances";
+        figure.rows = {"clip", 0, 0, names};
+        figure.columns = {"clip", 0, 0, names};
+        figure.values = table.cast<float>();
+        figure.value_name = "distance";
+        figure.scale = colour_scale::linear;
+        figure.print_values = names.size() <= 24;
+        motion::output_files outputs;
+        if (!opts->csv.empty())
+            outputs.add(opts->csv, [&](std::ostream& out) { write_table_csv(out, names, table); });
+        if (!opts->png.empty())
+            outputs.add(opts->png,
+                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::png); });
+        if (!opts->svg.empty())
+            outputs.add(opts->svg,
+                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::svg); });
+        outputs.commit();
+        if (opts->json || (opts->csv.empty() && opts->png.empty() && opts->svg.empty()))
             std::cout << json{{"clips", names}, {"distances", table_json(table)}}.dump() << "\n";
     });
 }

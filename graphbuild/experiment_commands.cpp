@@ -118,7 +118,9 @@ void add_table_command(CLI::App& app) {
     cmd->callback([opts] {
         motion::refuse_clobbering({opts->votes}, {opts->csv});
         const auto table = motion::make_distance_table(motion::load_experiment(opts->votes));
-        if (!opts->csv.empty()) write_table_csv(opts->csv, table.clips, table.distance);
+        if (!opts->csv.empty())
+            motion::write_file_atomically(
+                opts->csv, [&](std::ostream& out) { write_table_csv(out, table.clips, table.distance); });
         if (opts->json || opts->csv.empty())
             std::cout << json{{"clips", table.clips},
                               {"distances", table_json(table.distance)},

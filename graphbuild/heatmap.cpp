@@ -1,172 +1,541 @@
 #include "heatmap.hpp"
 
-#include <png.h>
+#include <cairo-svg.h>
+#include <cairo.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <motion/files.hpp>
-#include <motion/input_error.hpp>
-#include <ostream>
-#include <string>
+#include <map>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
 
 namespace graphbuild {
 namespace {
 
-using rgb = std::array<std::uint8_t, 3>;
-
-/// Viridis (perceptually uniform, colour-blind safe), sampled at nine points.
-rgb viridis(double t) {
-    static constexpr std::array<rgb, 9> ramp{{{68, 1, 84},
-                                              {71, 44, 122},
-                                              {59, 81, 139},
-                                              {44, 113, 142},
-                                              {33, 144, 141},
-                                              {39, 173, 129},
-                                              {92, 200, 99},
-                                              {170, 220, 50},
-                                              {253, 231, 37}}};
-    t = std::clamp(t, 0.0, 1.0) * (ramp.size() - 1);
-    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(t), ramp.size() - 2);
-    const double f = t - static_cast<double>(k);
-    rgb out{};
-    for (int c = 0; c < 3; ++c)
-        out[c] = static_cast<std::uint8_t>(std::lround((1 - f) * ramp[k][c] + f * ramp[k + 1][c]));
-    return out;
-}
-
-/// A 3 x 5 pixel font for the legend's numbers; each glyph is five rows of three bits.
-std::array<std::uint8_t, 5> glyph(char c) {
-    switch (c) {
-        case '0':
-            return {7, 5, 5, 5, 7};
-        case '1':
-            return {2, 6, 2, 2, 7};
-        case '2':
-            return {7, 1, 7, 4, 7};
-        case '3':
-            return {7, 1, 7, 1, 7};
-        case '4':
-            return {5, 5, 7, 1, 1};
-        case '5':
-            return {7, 4, 7, 1, 7};
-        case '6':
-            return {7, 4, 7, 5, 7};
-        case '7':
-            return {7, 1, 1, 1, 1};
-        case '8':
-            return {7, 5, 7, 5, 7};
-        case '9':
-            return {7, 5, 7, 1, 7};
-        case '.':
-            return {0, 0, 0, 0, 2};
-        case '-':
-            return {0, 0, 7, 0, 0};
-        case '+':
-            return {0, 2, 7, 2, 0};
-        case 'e':
-            return {0, 7, 7, 4, 7};
-        default:
-            return {0, 0, 0, 0, 0};
-    }
-}
-
-class image {
-  public:
-    image(int width, int height)
-        : width_(width),
-          height_(height),
-          pixels_(static_cast<std::size_t>(width) * height, {255, 255, 255}) {}
-    void set(int x, int y, rgb colour) {
-        if (x >= 0 && y >= 0 && x < width_ && y < height_)
-            pixels_[static_cast<std::size_t>(y) * width_ + x] = colour;
-    }
-    void text(int x, int y, const std::string& s, int scale) {
-        for (const char c : s) {
-            const auto g = glyph(c);
-            for (int row = 0; row < 5; ++row)
-                for (int col = 0; col < 3; ++col)
-                    if (g[row] & (4 >> col))
-                        for (int dy = 0; dy < scale; ++dy)
-                            for (int dx = 0; dx < scale; ++dx)
-                                set(x + col * scale + dx, y + row * scale + dy, {0, 0, 0});
-            x += 4 * scale;
-        }
-    }
-    void write_png(std::ostream& out) const {
-        png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-        png_infop info = png ? png_create_info_struct(png) : nullptr;
-        if (!png || !info || setjmp(png_jmpbuf(png))) {
-            png_destroy_write_struct(&png, &info);
-            throw std::runtime_error("libpng could not encode the heatmap");
-        }
-        png_set_write_fn(
-            png, &out,
-            [](png_structp p, png_bytep data, png_size_t length) {
-                static_cast<std::ostream*>(png_get_io_ptr(p))
-                    ->write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(length));
-            },
-            nullptr);
-        png_set_IHDR(png, info, width_, height_, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-                     PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-        png_write_info(png, info);
-        for (int y = 0; y < height_; ++y)
-            png_write_row(png, reinterpret_cast<png_const_bytep>(pixels_.data() +
-                                                                 static_cast<std::size_t>(y) * width_));
-        png_write_end(png, nullptr);
-        png_destroy_write_struct(&png, &info);
-    }
-
-  private:
-    int width_, height_;
-    std::vector<rgb> pixels_;
+struct rgb {
+    double r, g, b;
 };
 
-std::string format_value(double v) {
+/// Viridis (perceptually uniform, colour-blind safe, dark to light), sampled at nine points.
+constexpr std::array<rgb, 9> viridis_stops{{{68 / 255., 1 / 255., 84 / 255.},
+                                            {71 / 255., 44 / 255., 122 / 255.},
+                                            {59 / 255., 81 / 255., 139 / 255.},
+                                            {44 / 255., 113 / 255., 142 / 255.},
+                                            {33 / 255., 144 / 255., 141 / 255.},
+                                            {39 / 255., 173 / 255., 129 / 255.},
+                                            {92 / 255., 200 / 255., 99 / 255.},
+                                            {170 / 255., 220 / 255., 50 / 255.},
+                                            {253 / 255., 231 / 255., 37 / 255.}}};
+
+rgb viridis(double t) {
+    t = std::clamp(t, 0.0, 1.0) * (viridis_stops.size() - 1);
+    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(t), viridis_stops.size() - 2);
+    const double f = t - static_cast<double>(k);
+    const rgb &a = viridis_stops[k], &b = viridis_stops[k + 1];
+    return {(1 - f) * a.r + f * b.r, (1 - f) * a.g + f * b.g, (1 - f) * a.b + f * b.b};
+}
+
+constexpr rgb black{0, 0, 0}, white{1, 1, 1}, grey{0.35, 0.35, 0.35};
+constexpr rgb candidate_colour{0.2, 0.85, 1.0}, transition_colour{1.0, 0.18, 0.18};
+
+std::string format_number(double v) {
     std::array<char, 32> buffer{};
     std::snprintf(buffer.data(), buffer.size(), "%.3g", v);
     return buffer.data();
 }
 
+/// A step of 1, 2 or 5 times a power of ten giving at most about `count` ticks over `span`.
+double nice_step(double span, int count) {
+    const double raw = span / count;
+    const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+    for (const double m : {1.0, 2.0, 5.0})
+        if (m * decade >= raw) return m * decade;
+    return 10 * decade;
+}
+
+/// Values to positions on the ramp, [0, 1], and the colour bar's ticks.
+class colour_map {
+  public:
+    colour_map(const Eigen::MatrixXf& values, colour_scale scale) {
+        std::vector<float> finite;
+        for (Eigen::Index k = 0; k < values.size(); ++k)
+            if (std::isfinite(values.data()[k])) finite.push_back(values.data()[k]);
+        if (finite.empty()) finite.push_back(0);
+        std::sort(finite.begin(), finite.end());
+        low_ = finite.front();
+        high_ = finite.back();
+        if (scale == colour_scale::log) {
+            const auto positive = std::upper_bound(finite.begin(), finite.end(), 0.0f);
+            const auto count = finite.end() - positive;
+            if (count > 0) {
+                const double p1 =
+                    *(positive + static_cast<std::ptrdiff_t>(0.01 * static_cast<double>(count - 1)));
+                if (high_ > p1) log_ = true, low_ = p1;
+            }
+        }
+        if (!(high_ > low_)) high_ = low_ + 1;
+    }
+
+    double position(double v) const {
+        if (!log_) return std::clamp((v - low_) / (high_ - low_), 0.0, 1.0);
+        if (!(v > low_)) return 0;
+        return std::clamp(std::log(v / low_) / std::log(high_ / low_), 0.0, 1.0);
+    }
+    bool log() const { return log_; }
+
+    std::vector<double> ticks() const {
+        std::vector<double> ticks;
+        if (log_) {
+            // 1-2-5 per decade; over less than a decade more, over many decades fewer.
+            for (const auto& multiples : {std::vector<double>{1, 2, 5},
+                                          std::vector<double>{1, 1.5, 2, 3, 5, 7}, std::vector<double>{1}}) {
+                ticks.clear();
+                for (int k = static_cast<int>(std::floor(std::log10(low_)));
+                     k <= static_cast<int>(std::ceil(std::log10(high_))); ++k)
+                    for (const double m : multiples) {
+                        const double v = m * std::pow(10.0, k);
+                        if (v >= low_ * (1 - 1e-9) && v <= high_ * (1 + 1e-9)) ticks.push_back(v);
+                    }
+                if (ticks.size() >= 3 && ticks.size() <= 9) break;
+            }
+            if (ticks.size() >= 2) return ticks;
+            ticks.clear();
+        }
+        const double step = nice_step(high_ - low_, 5);
+        for (double v = std::ceil(low_ / step) * step; v <= high_ + step * 1e-9; v += step)
+            ticks.push_back(std::abs(v) < step * 1e-9 ? 0 : v);
+        return ticks;
+    }
+
+  private:
+    double low_ = 0, high_ = 1;
+    bool log_ = false;
+};
+
+cairo_status_t write_to_stream(void* closure, const unsigned char* data, unsigned int length) {
+    auto& out = *static_cast<std::ostream*>(closure);
+    out.write(reinterpret_cast<const char*>(data), length);
+    return out ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+/// Text through cairo's own font selection (fontconfig: DejaVu Sans on Debian).
+class pen {
+  public:
+    explicit pen(cairo_t* cr) : cr_(cr) {}
+
+    double width(const std::string& s, double size, bool bold = false) const {
+        font(size, bold);
+        cairo_text_extents_t e;
+        cairo_text_extents(cr_, s.c_str(), &e);
+        return e.x_advance;
+    }
+
+    /// Draws `s` with (x, y) at the fraction (ax, ay) of its box: 0 left/top, 0.5 centre, 1 right/bottom,
+    /// turned by `angle` radians about that point.
+    void text(const std::string& s, double x, double y, double ax, double ay, double size, rgb colour,
+              bool bold = false, double angle = 0) const {
+        font(size, bold);
+        cairo_text_extents_t e;
+        cairo_text_extents(cr_, s.c_str(), &e);
+        cairo_save(cr_);
+        cairo_translate(cr_, x, y);
+        cairo_rotate(cr_, angle);
+        // The box from the font's height (0.72 of the size for capitals), not the glyphs', so
+        // that labels in a row share a baseline.
+        const double height = 0.72 * size;
+        cairo_move_to(cr_, -ax * e.x_advance, height * (1 - ay));
+        cairo_set_source_rgb(cr_, colour.r, colour.g, colour.b);
+        cairo_show_text(cr_, s.c_str());
+        cairo_restore(cr_);
+    }
+
+  private:
+    void font(double size, bool bold) const {
+        cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                               bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+        cairo_set_font_size(cr_, size);
+    }
+    cairo_t* cr_;
+};
+
+constexpr double tick_size = 12, label_size = 11, title_size = 13, heading_size = 14, tick_length = 5;
+
+/// A tick of an axis: where along it (cells from its start, to the tick's centre) and its labels.
+struct tick {
+    double at;
+    std::string label, second_label;
+};
+
+std::vector<tick> axis_ticks(const heatmap_axis& axis, int cells) {
+    std::vector<tick> ticks;
+    if (!axis.labels.empty()) {
+        for (int k = 0; k < cells; ++k) ticks.push_back({k + 0.5, axis.labels[k], ""});
+        return ticks;
+    }
+    // A round number of seconds between ticks where that is a whole number of frames (0.5 s at
+    // 30 fps), else a round number of frames.
+    int step = std::max(1, static_cast<int>(nice_step(std::max(cells, 1), 7)));
+    if (axis.frame_time > 0) {
+        const double frames = nice_step(std::max(cells, 1) * axis.frame_time, 7) / axis.frame_time;
+        if (frames >= 1 && std::abs(frames - std::round(frames)) < 1e-6 * frames)
+            step = static_cast<int>(std::round(frames));
+    }
+    const int first = axis.first_frame, last = axis.first_frame + cells - 1;
+    for (int f = (first + step - 1) / step * step; f <= last; f += step) {
+        std::array<char, 32> seconds{};
+        std::snprintf(seconds.data(), seconds.size(), "%.3g s", f * axis.frame_time);
+        ticks.push_back({f - first + 0.5, std::to_string(f), axis.frame_time > 0 ? seconds.data() : ""});
+    }
+    return ticks;
+}
+
+/// A row's label: the frame, and the seconds in brackets.
+std::string row_label(const tick& t) {
+    return t.second_label.empty() ? t.label : t.label + " (" + t.second_label + ")";
+}
+
+/// The figure's layout, in pixels.
+struct layout {
+    int cell = 1;
+    double left = 0, top = 0, plot_width = 0, plot_height = 0, bar_left = 0, bar_height = 0;
+    double legend_top = 0;
+    int width = 0, height = 0;
+};
+
+struct legend_item {
+    enum class kind { contour, candidate, transition, curve } shape;
+    std::string text;
+};
+
+std::vector<legend_item> legend_items(const heatmap_figure& f) {
+    std::vector<legend_item> items;
+    if (f.threshold)
+        items.push_back({legend_item::kind::contour, "threshold " + format_number(*f.threshold)});
+    if (!f.candidates.empty())
+        items.push_back({legend_item::kind::candidate,
+                         f.candidates_name + " (" + std::to_string(f.candidates.size()) + ")"});
+    if (!f.transitions.empty())
+        items.push_back({legend_item::kind::transition,
+                         "kept transitions (" + std::to_string(f.transitions.size()) + ")"});
+    if (!f.curve.empty()) items.push_back({legend_item::kind::curve, "blending curve"});
+    return items;
+}
+
+constexpr double legend_swatch = 22, legend_gap = 18;
+
+layout lay_out(const heatmap_figure& f, const pen& measure, const colour_map& colours) {
+    layout l;
+    const int rows = static_cast<int>(f.values.rows()), cols = static_cast<int>(f.values.cols());
+    l.cell = std::clamp(static_cast<int>(std::lround(560.0 / std::max({rows, cols, 1}))), 1, 48);
+    if (f.print_values) l.cell = std::max(l.cell, 40);
+    l.plot_width = cols * l.cell;
+    l.plot_height = rows * l.cell;
+
+    double row_labels = 0;
+    for (const auto& t : axis_ticks(f.rows, rows))
+        row_labels = std::max(row_labels, measure.width(row_label(t), tick_size));
+    double column_labels = 0;
+    for (const auto& t : axis_ticks(f.columns, cols))
+        column_labels = std::max(column_labels, measure.width(t.label, tick_size));
+    l.left = 12 + title_size + 10 + row_labels + tick_length + 4;
+    l.top = f.title.empty() ? 14 : 14 + heading_size + 14;
+    // Column labels of a table stand at 45 degrees; a frame axis has two lines (frame, seconds).
+    const double below = f.columns.labels.empty()
+                             ? tick_length + 4 + tick_size + 4 + label_size
+                             : tick_length + 4 + column_labels * std::sqrt(0.5) + tick_size;
+    double bar_labels = 0;
+    for (const double v : colours.ticks())
+        bar_labels = std::max(bar_labels, measure.width(format_number(v), tick_size));
+    l.bar_left = l.left + l.plot_width + 24;
+    l.bar_height = std::max(l.plot_height, 200.0);
+    const double right = 24 + 16 + tick_length + 4 + bar_labels + 10 + title_size + 12;
+
+    const auto items = legend_items(f);
+    double legend_width = 0;
+    for (const auto& item : items)
+        legend_width += legend_swatch + 6 + measure.width(item.text, tick_size) + legend_gap;
+    const double axis_bottom = l.top + l.plot_height + below + 8 + title_size + 10;
+    l.legend_top = axis_bottom;
+    const double legend_height = items.empty() ? 0 : tick_size + 16;
+    const double title_width = measure.width(f.title, heading_size, true);
+    l.width = static_cast<int>(std::ceil(
+        std::max({l.left + l.plot_width + right, l.left + legend_width + 12, l.left + title_width + 12})));
+    l.height = static_cast<int>(std::ceil(std::max(axis_bottom + legend_height, l.top + l.bar_height + 14)));
+    return l;
+}
+
+void draw_cross(cairo_t* cr, double x, double y, double half) {
+    cairo_move_to(cr, x - half, y - half);
+    cairo_line_to(cr, x + half, y + half);
+    cairo_move_to(cr, x - half, y + half);
+    cairo_line_to(cr, x + half, y - half);
+}
+
+/// Strokes the current path twice, wide and dark under narrow and bright, so it shows on any colour.
+void stroke_outlined(cairo_t* cr, rgb colour, double width) {
+    cairo_set_source_rgb(cr, black.r, black.g, black.b);
+    cairo_set_line_width(cr, width + 1.6);
+    cairo_stroke_preserve(cr);
+    cairo_set_source_rgb(cr, colour.r, colour.g, colour.b);
+    cairo_set_line_width(cr, width);
+    cairo_stroke(cr);
+}
+
+void draw_candidate(cairo_t* cr, double x, double y, double radius) {
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, x, y, radius, 0, 2 * M_PI);
+    cairo_set_source_rgb(cr, candidate_colour.r, candidate_colour.g, candidate_colour.b);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, black.r, black.g, black.b);
+    cairo_set_line_width(cr, 0.8);
+    cairo_stroke(cr);
+}
+
+void draw(cairo_t* cr, const heatmap_figure& f, const layout& l, const colour_map& colours) {
+    const pen p(cr);
+    const int rows = static_cast<int>(f.values.rows()), cols = static_cast<int>(f.values.cols());
+    const double cell = l.cell;
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    if (!f.title.empty()) p.text(f.title, l.left, 14, 0, 0, heading_size, black, true);
+
+    // The cells, as an image one pixel per pixel (scaling it would blur it in some SVG viewers).
+    if (rows > 0 && cols > 0) {
+        const int w = static_cast<int>(l.plot_width), h = static_cast<int>(l.plot_height);
+        std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> image(
+            cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h), &cairo_surface_destroy);
+        cairo_surface_flush(image.get());
+        unsigned char* data = cairo_image_surface_get_data(image.get());
+        const int stride = cairo_image_surface_get_stride(image.get());
+        for (int r = 0; r < rows; ++r)
+            for (int c = 0; c < cols; ++c) {
+                const float v = f.values(r, c);
+                const rgb colour = std::isfinite(v) ? viridis(colours.position(v)) : rgb{0.5, 0.5, 0.5};
+                const auto pixel = (0xffu << 24) |
+                                   (static_cast<unsigned>(std::lround(colour.r * 255)) << 16) |
+                                   (static_cast<unsigned>(std::lround(colour.g * 255)) << 8) |
+                                   static_cast<unsigned>(std::lround(colour.b * 255));
+                for (int y = r * l.cell; y < (r + 1) * l.cell; ++y) {
+                    auto* line =
+                        reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+                    std::fill(line + c * l.cell, line + (c + 1) * l.cell, pixel);
+                }
+            }
+        cairo_surface_mark_dirty(image.get());
+        cairo_set_source_surface(cr, image.get(), l.left, l.top);
+        cairo_paint(cr);
+    }
+    if (f.print_values)
+        for (int r = 0; r < rows; ++r)
+            for (int c = 0; c < cols; ++c) {
+                const double t = colours.position(f.values(r, c));
+                p.text(format_number(f.values(r, c)), l.left + (c + 0.5) * cell, l.top + (r + 0.5) * cell,
+                       0.5, 0.5, label_size, t < 0.6 ? white : black);
+            }
+    const auto centre_x = [&](double column) { return l.left + (column + 0.5) * cell; };
+    const auto centre_y = [&](double row) { return l.top + (row + 0.5) * cell; };
+
+    // The threshold's contour: the cell edges between a pair below it and one at or above it.
+    if (f.threshold) {
+        const auto below = [&](int r, int c) { return f.values(r, c) < *f.threshold; };
+        for (int r = 0; r < rows; ++r)
+            for (int c = 0; c < cols; ++c) {
+                if (c + 1 < cols && below(r, c) != below(r, c + 1)) {
+                    cairo_move_to(cr, l.left + (c + 1) * cell, l.top + r * cell);
+                    cairo_rel_line_to(cr, 0, cell);
+                }
+                if (r + 1 < rows && below(r, c) != below(r + 1, c)) {
+                    cairo_move_to(cr, l.left + c * cell, l.top + (r + 1) * cell);
+                    cairo_rel_line_to(cr, cell, 0);
+                }
+            }
+        cairo_set_source_rgb(cr, white.r, white.g, white.b);
+        cairo_set_line_width(cr, std::clamp(cell * 0.2, 1.0, 2.5));
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_SQUARE);
+        cairo_stroke(cr);
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    }
+    const double radius = std::clamp(cell * 0.35, 2.5, 8.0), half = std::clamp(cell * 0.45, 4.0, 10.0);
+    for (const auto& [r, c] : f.candidates) draw_candidate(cr, centre_x(c), centre_y(r), radius);
+    if (!f.curve.empty()) {
+        for (std::size_t k = 0; k < f.curve.size(); ++k) {
+            const auto [r, c] = f.curve[k];
+            const bool step =
+                k > 0 && std::abs(r - f.curve[k - 1].first) <= 1 && std::abs(c - f.curve[k - 1].second) <= 1;
+            (step ? cairo_line_to : cairo_move_to)(cr, centre_x(c), centre_y(r));
+        }
+        cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+        stroke_outlined(cr, transition_colour, std::clamp(cell * 0.25, 1.5, 3.0));
+    }
+    for (const auto& [r, c] : f.transitions) draw_cross(cr, centre_x(c), centre_y(r), half);
+    if (!f.transitions.empty()) stroke_outlined(cr, transition_colour, 2.2);
+
+    // The frame.
+    cairo_rectangle(cr, l.left - 0.5, l.top - 0.5, l.plot_width + 1, l.plot_height + 1);
+    cairo_set_source_rgb(cr, black.r, black.g, black.b);
+    cairo_set_line_width(cr, 1);
+    cairo_stroke(cr);
+
+    // The axes: ticks, labels and titles.
+    const double bottom = l.top + l.plot_height;
+    double below = 0;
+    for (const auto& t : axis_ticks(f.columns, cols)) {
+        const double x = l.left + t.at * cell;
+        cairo_move_to(cr, x, bottom + 0.5);
+        cairo_rel_line_to(cr, 0, tick_length);
+        if (f.columns.labels.empty()) {
+            p.text(t.label, x, bottom + tick_length + 4, 0.5, 0, tick_size, black);
+            p.text(t.second_label, x, bottom + tick_length + 4 + tick_size + 4, 0.5, 0, label_size, grey);
+            below = tick_length + 4 + tick_size + 4 + label_size;
+        } else {
+            p.text(t.label, x, bottom + tick_length + 4, 1, 0.5, tick_size, black, false, -M_PI / 4);
+            below =
+                std::max(below, tick_length + 4 + p.width(t.label, tick_size) * std::sqrt(0.5) + tick_size);
+        }
+    }
+    for (const auto& t : axis_ticks(f.rows, rows)) {
+        const double y = l.top + t.at * cell;
+        cairo_move_to(cr, l.left - 0.5, y);
+        cairo_rel_line_to(cr, -tick_length, 0);
+        p.text(row_label(t), l.left - tick_length - 4, y, 1, 0.5, tick_size, black);
+    }
+    cairo_set_line_width(cr, 1);
+    cairo_stroke(cr);
+    p.text(f.columns.title, l.left + l.plot_width / 2, bottom + below + 8, 0.5, 0, title_size, black);
+    p.text(f.rows.title, 12, l.top + l.plot_height / 2, 0.5, 0, title_size, black, false, -M_PI / 2);
+
+    // The colour bar, top the highest value, and its ticks.
+    cairo_pattern_t* ramp = cairo_pattern_create_linear(0, l.top + l.bar_height, 0, l.top);
+    for (std::size_t k = 0; k < viridis_stops.size(); ++k)
+        cairo_pattern_add_color_stop_rgb(ramp, static_cast<double>(k) / (viridis_stops.size() - 1),
+                                         viridis_stops[k].r, viridis_stops[k].g, viridis_stops[k].b);
+    cairo_rectangle(cr, l.bar_left, l.top, 16, l.bar_height);
+    cairo_set_source(cr, ramp);
+    cairo_fill_preserve(cr);
+    cairo_pattern_destroy(ramp);
+    cairo_set_source_rgb(cr, black.r, black.g, black.b);
+    cairo_stroke(cr);
+    double bar_labels = 0;
+    for (const double v : colours.ticks()) {
+        const double y = l.top + (1 - colours.position(v)) * l.bar_height;
+        cairo_move_to(cr, l.bar_left + 16, y);
+        cairo_rel_line_to(cr, tick_length, 0);
+        p.text(format_number(v), l.bar_left + 16 + tick_length + 4, y, 0, 0.5, tick_size, black);
+        bar_labels = std::max(bar_labels, p.width(format_number(v), tick_size));
+    }
+    cairo_stroke(cr);
+    p.text(f.value_name + (colours.log() ? " (log scale)" : ""),
+           l.bar_left + 16 + tick_length + 4 + bar_labels + 10, l.top + l.bar_height / 2, 0.5, 0, title_size,
+           black, false, -M_PI / 2);
+
+    // The legend, a row under the map.
+    double x = l.left;
+    const double y = l.legend_top + tick_size / 2 + 4;
+    for (const auto& item : legend_items(f)) {
+        const double mid = x + legend_swatch / 2;
+        switch (item.shape) {
+            case legend_item::kind::contour: {
+                const rgb dark = viridis(0.1);
+                cairo_rectangle(cr, x, y - 7, legend_swatch, 14);
+                cairo_set_source_rgb(cr, dark.r, dark.g, dark.b);
+                cairo_fill(cr);
+                cairo_move_to(cr, x + 2, y);
+                cairo_line_to(cr, x + legend_swatch - 2, y);
+                cairo_set_source_rgb(cr, white.r, white.g, white.b);
+                cairo_set_line_width(cr, 2);
+                cairo_stroke(cr);
+                break;
+            }
+            case legend_item::kind::candidate:
+                draw_candidate(cr, mid, y, 4);
+                break;
+            case legend_item::kind::transition:
+                draw_cross(cr, mid, y, 5);
+                stroke_outlined(cr, transition_colour, 2.2);
+                break;
+            case legend_item::kind::curve:
+                cairo_move_to(cr, x + 2, y);
+                cairo_line_to(cr, x + legend_swatch - 2, y);
+                stroke_outlined(cr, transition_colour, 2);
+                break;
+        }
+        p.text(item.text, x + legend_swatch + 6, y, 0, 0.5, tick_size, black);
+        x += legend_swatch + 6 + p.width(item.text, tick_size) + legend_gap;
+    }
+}
+
+/// cairo names an SVG's images and surfaces by counters global to the process: numbered again in
+/// the order they appear, so that the same figure gives the same bytes whatever was drawn before.
+std::string renumber_svg_ids(const std::string& svg) {
+    static const std::regex reference(R"((id="|#)(image|surface|pattern|clip|mask|source)(\d+))");
+    std::map<std::string, int> numbers;
+    std::string renumbered;
+    auto last = svg.cbegin();
+    for (auto m = std::sregex_iterator(svg.begin(), svg.end(), reference); m != std::sregex_iterator(); ++m) {
+        const std::string name = (*m)[2].str() + (*m)[3].str();
+        const auto [at, added] = numbers.try_emplace(name, static_cast<int>(numbers.size()) + 1);
+        renumbered.append(last, (*m)[0].first);
+        renumbered += (*m)[1].str() + (*m)[2].str() + std::to_string(at->second);
+        last = (*m)[0].second;
+    }
+    renumbered.append(last, svg.cend());
+    return renumbered;
+}
+
+void write_heatmap_to(std::ostream& out, const heatmap_figure& figure, figure_format format) {
+    const colour_map colours(figure.values, figure.scale);
+    // Text is measured on a scratch surface, so that PNG and SVG get the same layout.
+    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> scratch(
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1), &cairo_surface_destroy);
+    std::unique_ptr<cairo_t, decltype(&cairo_destroy)> measuring(cairo_create(scratch.get()), &cairo_destroy);
+    const layout l = lay_out(figure, pen(measuring.get()), colours);
+
+    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+        format == figure_format::svg
+            ? cairo_svg_surface_create_for_stream(write_to_stream, &out, l.width, l.height)
+            : cairo_image_surface_create(CAIRO_FORMAT_RGB24, l.width, l.height),
+        &cairo_surface_destroy);
+    {
+        std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
+        draw(cr.get(), figure, l, colours);
+        if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS)
+            throw std::runtime_error(std::string("cairo could not draw the heatmap: ") +
+                                     cairo_status_to_string(cairo_status(cr.get())));
+    }
+    cairo_status_t status = CAIRO_STATUS_SUCCESS;
+    if (format == figure_format::png)
+        status = cairo_surface_write_to_png_stream(surface.get(), write_to_stream, &out);
+    cairo_surface_finish(surface.get());
+    if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface.get());
+    // A stream that failed is the caller's to report, with its path (motion::output_files).
+    if (status != CAIRO_STATUS_SUCCESS && out)
+        throw std::runtime_error(std::string("cairo could not write the heatmap: ") +
+                                 cairo_status_to_string(status));
+}
+
 }  // namespace
 
-void write_heatmap_png(std::ostream& out, const Eigen::MatrixXf& scores, const heatmap_marks& marks,
-                       int scale) {
-    scale = std::max(1, scale);
-    const int rows = static_cast<int>(scores.rows()) * scale;
-    const int cols = static_cast<int>(scores.cols()) * scale;
-    const double low = scores.size() ? scores.minCoeff() : 0;
-    const double high = scores.size() ? scores.maxCoeff() : 1;
-    const double span = high > low ? high - low : 1;
-    constexpr int legend_width = 90, bar_width = 12, margin = 6, text_scale = 2;
-    const int legend_height = std::max(rows, 60);
-    image img(cols + legend_width, legend_height);
-    for (int y = 0; y < rows; ++y)
-        for (int x = 0; x < cols; ++x) img.set(x, y, viridis((scores(y / scale, x / scale) - low) / span));
-    // Marks sit at the centre of their pair's pixels.
-    const auto at = [&](int frame) { return frame * scale + scale / 2; };
-    for (const auto& [i, j] : marks.curve)
-        for (int d = -(scale / 4); d <= scale / 4; ++d)
-            for (int e = -(scale / 4); e <= scale / 4; ++e) img.set(at(j) + e, at(i) + d, {230, 30, 30});
-    for (const auto& [i, j] : marks.minima) {
-        img.set(at(j), at(i), {255, 255, 255});
-        for (const auto& [di, dj] : {std::pair{0, 1}, {1, 0}, {0, -1}, {-1, 0}})
-            img.set(at(j) + dj, at(i) + di, {255, 255, 255});
+figure_format figure_format_of(const std::filesystem::path& path) {
+    std::string extension = path.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    return extension == ".svg" ? figure_format::svg : figure_format::png;
+}
+
+void write_heatmap(std::ostream& out, const heatmap_figure& figure, figure_format format) {
+    if (format == figure_format::svg) {
+        std::ostringstream svg;
+        write_heatmap_to(svg, figure, format);
+        out << renumber_svg_ids(svg.str());
+    } else {
+        write_heatmap_to(out, figure, format);
     }
-    for (const auto& [i, j] : marks.transitions)
-        for (int d = -3; d <= 3; ++d) {
-            img.set(at(j) + d, at(i) + d, {230, 30, 30});
-            img.set(at(j) + d, at(i) - d, {230, 30, 30});
-        }
-    // The legend: a bar from the highest score (top) to the lowest (bottom), the range beside it.
-    const int bar_x = cols + margin;
-    const int bar_top = margin, bar_bottom = legend_height - margin;
-    for (int y = bar_top; y < bar_bottom; ++y)
-        for (int x = bar_x; x < bar_x + bar_width; ++x)
-            img.set(x, y,
-                    viridis(1.0 - static_cast<double>(y - bar_top) / std::max(1, bar_bottom - bar_top - 1)));
-    img.text(bar_x + bar_width + 3, bar_top, format_value(high), text_scale);
-    img.text(bar_x + bar_width + 3, bar_bottom - 5 * text_scale, format_value(low), text_scale);
-    img.write_png(out);
 }
 
 }  // namespace graphbuild

@@ -1,23 +1,63 @@
 #pragma once
-// Heatmap PNGs of frame-pair scores, like the maps of the perceptual-metric paper.
+// Heatmaps of frame-pair scores and of clip tables, drawn with cairo as PNG or SVG: axes with frame
+// numbers and seconds, the clips' names, a colour bar with ticks, the threshold as a contour, and
+// marks a few pixels wide (docs/cli.md, "Heatmaps").
 
 #include <Eigen/Core>
-#include <iosfwd>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace graphbuild {
 
-struct heatmap_marks {
-    std::vector<std::pair<int, int>> minima;       ///< (row, column): white dots
-    std::vector<std::pair<int, int>> transitions;  ///< chosen ones: red crosses
-    std::vector<std::pair<int, int>> curve;        ///< a path through the grid: red pixels
+enum class figure_format { png, svg };
+
+/// svg for a name ending in .svg (any case), png for any other.
+figure_format figure_format_of(const std::filesystem::path& path);
+
+/// One axis of a heatmap: the frames of a clip, or named rows (a table of clips).
+struct heatmap_axis {
+    std::string title;                ///< the clip's name, or what the labels are
+    double frame_time = 0;            ///< seconds per frame, > 0 for a frame axis: ticks give both
+    int first_frame = 0;              ///< the clip's frame at row or column 0
+    std::vector<std::string> labels;  ///< one per row or column, instead of frame numbers
 };
 
-/// `scale` x `scale` pixels per frame pair (row i: frame i of A, top to bottom), the viridis ramp
-/// from the lowest score (dark) to the highest (yellow), and a legend bar with the range printed
-/// beside it, as PNG.
-void write_heatmap_png(std::ostream& out, const Eigen::MatrixXf& scores, const heatmap_marks& marks,
-                       int scale = 1);
+/// The axis of a clip's frames at `frame_time` seconds each, from `first_frame`.
+inline heatmap_axis frame_axis(std::string title, double frame_time, int first_frame = 0) {
+    return {std::move(title), frame_time, first_frame, {}};
+}
+
+/// How values map to the colour ramp (viridis: dark purple, low, to yellow, high).
+enum class colour_scale {
+    /// Logarithmic, from the 1st percentile of the positive values to the largest (lower ones
+    /// take the darkest colour): scores spread over decades, and the low ones, where transitions
+    /// are, get most of the ramp.
+    log,
+    linear,  ///< from the least value to the largest
+};
+
+struct heatmap_figure {
+    Eigen::MatrixXf values;  ///< row r drawn r-th from the top, column c c-th from the left
+    heatmap_axis rows, columns;
+    std::string title;  ///< above the map
+    std::string value_name = "score";
+    colour_scale scale = colour_scale::log;
+    std::optional<double> threshold;               ///< a white contour around the values below it
+    std::vector<std::pair<int, int>> candidates;   ///< (row, column): cyan dots
+    std::string candidates_name = "candidates";    ///< what the legend calls them
+    std::vector<std::pair<int, int>> transitions;  ///< (row, column): red crosses
+    /// (row, column) in order: a red line through them, broken where it steps more than a cell
+    /// (a curve that wraps around the map's edges)
+    std::vector<std::pair<int, int>> curve;
+    bool print_values = false;                     ///< each cell's value written in it (small tables)
+};
+
+/// Draws the figure. Cells are square, about 560 pixels over the longer side (at least 1, at
+/// most 48; tables with printed values at least 40). Same figure, same bytes.
+void write_heatmap(std::ostream& out, const heatmap_figure& figure, figure_format format);
 
 }  // namespace graphbuild

@@ -30,7 +30,7 @@ void write_csv(std::ostream& out, const Eigen::MatrixXf& scores) {
 
 void add_matrix_command(CLI::App& app) {
     struct options {
-        std::string a, b, metric, csv, png;
+        std::string a, b, metric, csv, png, svg;
         int threads = 0;
         int radius = 1;
     };
@@ -43,13 +43,14 @@ void add_matrix_command(CLI::App& app) {
     cmd->add_option("--csv", opts->csv,
                     "Write the scores as CSV: a line per frame of A, 9 significant digits");
     cmd->add_option("--png", opts->png, "Write a heatmap with the local minima marked");
+    cmd->add_option("--svg", opts->svg, "The same heatmap as SVG");
     cmd->add_option("--radius", opts->radius, "Neighbourhood radius of a local minimum (default 1: 3 x 3)")
         ->check(CLI::Range(1, 1000));
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(0, 4096));
-    cmd->footer("Without --csv or --png the CSV goes to standard output.");
+    cmd->footer("Without --csv, --png or --svg the CSV goes to standard output.");
     cmd->callback([opts] {
-        motion::refuse_clobbering({opts->a, opts->b, opts->metric}, {opts->csv, opts->png});
+        motion::refuse_clobbering({opts->a, opts->b, opts->metric}, {opts->csv, opts->png, opts->svg});
         const motion::metric m = metric_from_option(opts->metric);
         const motion::clip a = motion::load_bvh(opts->a);
         const motion::frame_features fa = motion::make_features(a, m);
@@ -57,14 +58,24 @@ void add_matrix_command(CLI::App& app) {
             opts->b.empty() ? fa : motion::make_features(motion::load_bvh(opts->b), m);
         check_matrix_size(fa, fb);
         const Eigen::MatrixXf scores = motion::score_matrix(fa, fb, {.threads = opts->threads});
-        heatmap_marks marks;
-        if (!opts->png.empty())
+        heatmap_figure figure;
+        if (!opts->png.empty() || !opts->svg.empty()) {
+            figure.title = "frame pair scores of " + fa.name + " and " + fb.name;
+            figure.rows = frame_axis("A " + fa.name + ": frame, seconds", fa.frame_time);
+            figure.columns = frame_axis("B " + fb.name + ": frame, seconds", fb.frame_time);
+            figure.values = scores;
+            figure.candidates_name = "local minima";
             for (const auto& minimum : motion::local_minima(scores, opts->radius))
-                marks.minima.emplace_back(minimum.i, minimum.j);
+                figure.candidates.emplace_back(minimum.i, minimum.j);
+        }
         motion::output_files outputs;
         if (!opts->png.empty())
-            outputs.add(opts->png, [&](std::ostream& out) { write_heatmap_png(out, scores, marks); });
-        if (!opts->csv.empty() || opts->png.empty())
+            outputs.add(opts->png,
+                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::png); });
+        if (!opts->svg.empty())
+            outputs.add(opts->svg,
+                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::svg); });
+        if (!opts->csv.empty() || (opts->png.empty() && opts->svg.empty()))
             outputs.add(opts->csv.empty() ? "-" : opts->csv,
                         [&](std::ostream& out) { write_csv(out, scores); });
         outputs.commit();

@@ -1,26 +1,22 @@
 #include "tables.hpp"
 
 #include <cmath>
-#include <motion/files.hpp>
 #include <ostream>
 
 namespace graphbuild {
 
-void write_table_csv(const std::filesystem::path& path, const std::vector<std::string>& names,
-                     const Eigen::MatrixXd& table) {
-    motion::write_file_atomically(path, [&](std::ostream& out) {
-        out << "clip";
-        for (const auto& n : names) out << ',' << n;
-        out << '\n';
-        for (Eigen::Index a = 0; a < table.rows(); ++a) {
-            out << names[static_cast<std::size_t>(a)];
-            for (Eigen::Index b = 0; b < table.cols(); ++b) {
-                out << ',';
-                if (std::isfinite(table(a, b))) out << nlohmann::json(table(a, b)).dump();
-            }
-            out << '\n';
+void write_table_csv(std::ostream& out, const std::vector<std::string>& names, const Eigen::MatrixXd& table) {
+    out << "clip";
+    for (const auto& n : names) out << ',' << n;
+    out << '\n';
+    for (Eigen::Index a = 0; a < table.rows(); ++a) {
+        out << names[static_cast<std::size_t>(a)];
+        for (Eigen::Index b = 0; b < table.cols(); ++b) {
+            out << ',';
+            if (std::isfinite(table(a, b))) out << nlohmann::json(table(a, b)).dump();
         }
-    });
+        out << '\n';
+    }
 }
 
 nlohmann::ordered_json table_json(const Eigen::MatrixXd& table) {

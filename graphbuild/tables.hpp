@@ -10,9 +10,8 @@
 namespace graphbuild {
 
 /// A header row "clip,<names>", then a row per clip: its name and its values, empty where NaN
-/// (a missing value). Written atomically.
-void write_table_csv(const std::filesystem::path& path, const std::vector<std::string>& names,
-                     const Eigen::MatrixXd& table);
+/// (a missing value).
+void write_table_csv(std::ostream& out, const std::vector<std::string>& names, const Eigen::MatrixXd& table);
 
 /// Rows of values, null where NaN.
 nlohmann::ordered_json table_json(const Eigen::MatrixXd& table);

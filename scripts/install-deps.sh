@@ -2,8 +2,8 @@
 # Installs the build and test dependencies from Debian 12 packages, and from npm puppeteer-core (the
 # experiment page's browser test), the Khronos glTF validator and three.js (the glTF checks).
 set -euo pipefail
-packages=(cmake g++ make libeigen3-dev libboost-graph-dev nlohmann-json3-dev catch2 libcli11-dev libpng-dev
-          libtinygltf-dev
+packages=(cmake g++ make pkg-config libeigen3-dev libboost-graph-dev nlohmann-json3-dev catch2 libcli11-dev
+          libtinygltf-dev libcairo2-dev fonts-dejavu-core
           python3 python3-jsonschema python3-numpy libjs-three chromium nodejs)
 as_root=()
 [ "$(id -u)" -eq 0 ] || as_root=(sudo)

@@ -12,6 +12,7 @@ add_executable(unit_tests
   feet_test.cpp
   files_test.cpp
   gltf_test.cpp
+  heatmap_test.cpp
   kinematics_test.cpp
   metric_test.cpp
   minima_test.cpp
@@ -27,7 +28,8 @@ add_executable(unit_tests
   path_test.cpp
   fuzz_test.cpp
 )
-target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
+target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen graphbuild_core nlohmann_json::nlohmann_json
+                      TinyGLTF::TinyGLTF PkgConfig::cairo
                       motion_warnings)
 target_compile_definitions(unit_tests PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}"
                            MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus"

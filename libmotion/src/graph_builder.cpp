@@ -614,6 +614,7 @@ graph_build_result build_motion_graph(std::span<const frame_features> features,
     }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.candidates = std::move(search.candidates);
+    result.pair_thresholds = std::move(search.pair_thresholds);
 
     if (g.transitions.empty())
         throw build_error(

@@ -101,6 +101,12 @@ set_tests_properties(cli.make_demo_walks PROPERTIES FIXTURES_SETUP demo_walks)
 cli_test(build_demo EXIT 0 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/graph.json --dot ${work}/graph.dot --threads 2
          --heatmaps ${work}/heatmaps FILE ${work}/graph.dot "^digraph motion_graph")
 set_tests_properties(cli.build_demo PROPERTIES FIXTURES_SETUP demo_graph)
+cli_test(build_svg_heatmaps EXIT 0 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/graph_svg.json --quiet
+         --heatmaps ${work}/svg_maps --heatmap-format svg
+         FILE ${work}/svg_maps/000_001_walk_brisk__walk_normal.svg "^<\\?xml.*<svg")
+cli_test(build_heatmap_format EXIT 2 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/never_graph.json
+         --heatmaps ${work}/never_maps --heatmap-format jpg NO_FILE ${work}/never_graph.json
+         STDERR_MATCHES "^graphbuild: error: --heatmap-format: jpg not in \\{png,svg\\}")
 cli_test(build_demo_one_thread EXIT 0 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/graph_1.json --threads 1 --quiet
          STDERR "")
 set_tests_properties(cli.build_demo_one_thread PROPERTIES FIXTURES_SETUP demo_graph)
@@ -155,6 +161,11 @@ cli_test(period_too_short EXIT 1 ARGS period ${data}/walk_styles/bandai_namco_1/
          STDERR "graphbuild: error: dataset-1_walk_normal_002: no period: the self-comparison has no minimum between the shifts looked for")
 cli_test(compare_json EXIT 0 NEEDS demo_walks ARGS compare ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh --json --png ${work}/compare.png
          STDOUT "\"distance\": [0-9.e+-]+,.*\"period_b\": {.*\"curve\": " FILE ${work}/compare.png "^.PNG")
+cli_test(distances_png EXIT 0 NEEDS demo_walks ARGS distances ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh
+         --png ${work}/distances.png --svg ${work}/distances.svg FILE ${work}/distances.png "^.PNG")
+cli_test(compare_svg EXIT 0 NEEDS demo_walks ARGS compare ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh
+         --svg ${work}/compare.svg FILE ${work}/compare.svg "^<\\?xml.*<svg")
+cli_test(matrix_svg EXIT 0 ARGS matrix ${bandai} --svg ${work}/m.svg --threads 1 FILE ${work}/m.svg "^<\\?xml.*<svg")
 cli_test(distances_json EXIT 0 NEEDS demo_walks ARGS distances ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh --json
          STDOUT "^\\{\"clips\":\\[\"walk_normal\",\"walk_brisk\",\"walk_slow\"\\],\"distances\":\\[\\[0\\.0,")
 cli_test(design EXIT 0 NEEDS demo_walks ARGS design --clips ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh

@@ -91,6 +91,12 @@ struct graph_build_result {
     graph_build_report report;
     /// Every candidate under its pair's threshold, before spacing (e.g. to mark on heatmaps).
     std::vector<transition_candidate> candidates;
+    /// The threshold of each clip pair, clips x clips, row = source clip (transition_search_result).
+    std::vector<double> pair_thresholds;
+
+    double threshold(int from_clip, int to_clip) const {
+        return pair_thresholds[static_cast<std::size_t>(from_clip) * report.clips.size() + to_clip];
+    }
 };
 
 /// A build that produced no usable graph: no transitions at all, or a coverage below
