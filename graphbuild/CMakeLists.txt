@@ -27,6 +27,7 @@ add_executable(graphbuild
   matrix_command.cpp
   path_command.cpp
   synth_command.cpp
+  view_command.cpp
 )
 target_link_libraries(graphbuild PRIVATE graphbuild_core CLI11::CLI11 nlohmann_json::nlohmann_json motion_warnings)
 target_compile_definitions(graphbuild PRIVATE MOTIONGRAPH_VERSION="${PROJECT_VERSION}")

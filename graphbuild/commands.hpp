@@ -22,5 +22,6 @@ void add_table_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 void add_experiment_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 
 }  // namespace graphbuild

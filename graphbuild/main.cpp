@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
     graphbuild::add_simulate_command(app);
     graphbuild::add_fit_command(app);
     graphbuild::add_experiment_command(app);
+    graphbuild::add_view_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {

@@ -31,18 +31,21 @@ add_library(motion
   src/synthesis.cpp
   src/timewarp.cpp
   src/transitions.cpp
+  src/viewer_page.cpp
   src/walk_log.cpp
 )
 add_library(motion::motion ALIAS motion)
-# The experiment page's files, compiled in (cmake/embed_files.cmake).
-file(GLOB page_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/experiment/*)
-set(page_header ${CMAKE_CURRENT_BINARY_DIR}/generated/experiment_page_files.hpp)
-add_custom_command(OUTPUT ${page_header}
-  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/web/experiment -DOUT=${page_header}
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
-  DEPENDS ${page_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding the experiment page")
-target_sources(motion PRIVATE ${page_header})
+# The web pages' files (the experiment, the viewer), compiled in (cmake/embed_files.cmake).
+foreach(page experiment viewer)
+  file(GLOB page_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/${page}/*)
+  set(page_header ${CMAKE_CURRENT_BINARY_DIR}/generated/${page}_page_files.hpp)
+  add_custom_command(OUTPUT ${page_header}
+    COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/web/${page} -DOUT=${page_header}
+            -DNAME=${page}_page_files -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+    DEPENDS ${page_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+    COMMENT "Embedding the ${page} page")
+  target_sources(motion PRIVATE ${page_header})
+endforeach()
 target_include_directories(motion PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(motion PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

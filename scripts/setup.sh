@@ -17,8 +17,11 @@ build/examples/make_walks "$demo/clips" >/dev/null
 "$graphbuild" synth "$demo/graph.json" --seconds 20 --seed 1 --out "$demo/walk.bvh" --log "$demo/walk.log.json"
 "$graphbuild" evaluate "$demo/walk.bvh" --log "$demo/walk.log.json" --reference "$demo/clips"
 "$graphbuild" info "$demo/walk.bvh"
-# The same walk as glTF 2.0, for Blender, game engines and three.js.
+# The same walk as glTF 2.0, for Blender, game engines and three.js, and a page that plays it
+# beside two of its clips.
 "$graphbuild" export "$demo/walk.bvh" --out "$demo/walk.glb"
+"$graphbuild" view "$demo/walk.bvh" "$demo/clips/walk_normal.bvh" "$demo/clips/walk_brisk.bvh" --graph "$demo/graph.json" \
+    --log "$demo/walk.log.json" --out "$demo/view"
 # A walk that follows a path: 2 m ahead, a turn to the left (toward +X), 2 m along +X.
 printf '{"points": [[0, 0], [0, 200], [100, 370], [300, 470], [500, 470]]}\n' > "$demo/path.json"
 "$graphbuild" path "$demo/graph.json" --path "$demo/path.json" --out "$demo/path.bvh" --log "$demo/path.log.json"
@@ -31,5 +34,6 @@ echo "  heatmaps/    the frame-pair scores of each clip pair: the threshold, can
 echo "  walk.bvh     20 s synthesized by walking the graph (plays in Blender or three.js)"
 echo "  walk.log.json  what the walk played, segment by segment"
 echo "  walk.glb     the same walk as glTF 2.0 (docs/formats.md): drag it into Blender or https://gltf-viewer.donmccurdy.com"
+echo "  view/        the walk beside two of its clips, its log and the graph: open $(pwd)/$demo/view/index.html in a browser"
 echo "  path.json    a path on the floor (docs/path.md), from (0, 0) to (500, 470) cm"
 echo "  path.bvh     a walk that follows it (the line above says where it ended); path.log.json, its log"

@@ -26,6 +26,7 @@ add_executable(unit_tests
   graph_test.cpp
   walkgen_test.cpp
   path_test.cpp
+  viewer_page_test.cpp
   fuzz_test.cpp
 )
 target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen graphbuild_core nlohmann_json::nlohmann_json
@@ -59,6 +60,12 @@ add_test(NAME numpy_formulation_agrees
 add_test(NAME browser.experiment_page
   COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/experiment_test.mjs $<TARGET_FILE:graphbuild> ${MOTION_DATA_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/browser_work)
+
+# The viewer page in headless Chromium (puppeteer-core), a synthesized walk and its log beside
+# source clips and the graph; its screenshots stay in the build folder as the test's artifacts.
+add_test(NAME browser.viewer_page
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_test.mjs $<TARGET_FILE:graphbuild> ${MOTION_DATA_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/viewer_work)
 
 # glTF exports of every kind of clip, and of synth, path and period, through the Khronos glTF
 # validator and three.js (npm packages from scripts/install-deps.sh).

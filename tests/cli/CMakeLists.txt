@@ -165,6 +165,13 @@ cli_test(distances_png EXIT 0 NEEDS demo_walks ARGS distances ${demo}/walk_norma
          --png ${work}/distances.png --svg ${work}/distances.svg FILE ${work}/distances.png "^.PNG")
 cli_test(compare_svg EXIT 0 NEEDS demo_walks ARGS compare ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh
          --svg ${work}/compare.svg FILE ${work}/compare.svg "^<\\?xml.*<svg")
+cli_test(view_log_needs_graph EXIT 2 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh --log ${work}/walk.log.json
+         --out ${work}/never_view STDERR_MATCHES "^graphbuild: error: --log requires --graph")
+cli_test(view_not_three EXIT 1 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh --three ${bandai} --out ${work}/never_view
+         STDERR "graphbuild: error: ${bandai}: is not three.js (no THREE in it)" NO_FILE ${work}/never_view)
+cli_test(view_page EXIT 0 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh --out ${work}/view
+         STDERR_MATCHES "^viewer written: open .*/view/index.html in a browser \\(2 motions\\)"
+         FILE ${work}/view/motions.js "^window.VIEWER = \\{\"fps\":30.0,\"motions\":\\[\\{\"name\":\"walk_normal\"")
 cli_test(matrix_svg EXIT 0 ARGS matrix ${bandai} --svg ${work}/m.svg --threads 1 FILE ${work}/m.svg "^<\\?xml.*<svg")
 cli_test(distances_json EXIT 0 NEEDS demo_walks ARGS distances ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh --json
          STDOUT "^\\{\"clips\":\\[\"walk_normal\",\"walk_brisk\",\"walk_slow\"\\],\"distances\":\\[\\[0\\.0,")
