@@ -196,7 +196,8 @@ tinygltf::Model gltf_model(const clip& c, const gltf_options& options) {
     if (!bones.positions.empty()) {
         tinygltf::Material material;
         material.name = "bone";
-        material.pbrMetallicRoughness.baseColorFactor = {0.72, 0.76, 0.84, 1};
+        // Linear values: a mid grey-blue on screen (sRGB about 137, 149, 173).
+        material.pbrMetallicRoughness.baseColorFactor = {0.25, 0.3, 0.42, 1};
         material.pbrMetallicRoughness.metallicFactor = 0;
         material.pbrMetallicRoughness.roughnessFactor = 0.7;
         model.materials.push_back(material);

@@ -1,6 +1,10 @@
 // Checks of a glTF export: the Khronos glTF validator finds no error and no warning, and three.js
 // (GLTFLoader, AnimationMixer, in node) puts every point where `graphbuild fk` puts it.
 import fs from "node:fs";
+import http from "node:http";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import puppeteer from "puppeteer-core";
 import validator from "gltf-validator";
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
@@ -87,4 +91,101 @@ export async function checkGltf(file, fk, metres, unit) {
       `three.js within ${worst.toExponential(2)} length units of fk, ${fk.frame_indices.length} frames x ${points} points, ` +
       `bones within ${worstBone.toExponential(2)}`,
   };
+}
+
+const threeRoot = path.join(path.dirname(fileURLToPath(import.meta.url)), "node_modules", "three");
+
+// The page that draws one glTF file at one time with three.js from npm (ES modules, so served
+// over HTTP from this process: browsers load no modules from file://).
+const page = (seconds) => `<!DOCTYPE html><html><body style="margin:0">
+<script type="importmap">{"imports": {"three": "/three/build/three.module.js", "three/addons/": "/three/examples/jsm/"}}</script>
+<script type="module">
+import * as THREE from "three";
+import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setSize(640, 480);
+document.body.appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0xffffff);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x666666, 1.5));
+const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+sun.position.set(2, 4, 3);
+scene.add(sun);
+const gltf = await new GLTFLoader().loadAsync("/model.glb");
+scene.add(gltf.scene);
+const mixer = new THREE.AnimationMixer(gltf.scene);
+mixer.clipAction(gltf.animations[0]).play();
+mixer.setTime(${seconds});
+gltf.scene.updateMatrixWorld(true);
+// Framed on the joints: the skeleton's bones as posed now.
+const box = new THREE.Box3();
+const joint = new THREE.Vector3();
+gltf.scene.traverse((o) => o.isBone && box.expandByPoint(o.getWorldPosition(joint)));
+const centre = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3()).length();
+const grid = new THREE.GridHelper(4 * size, 16, 0xaaaaaa, 0xdddddd);
+grid.position.set(centre.x, box.min.y, centre.z);
+scene.add(grid);
+const camera = new THREE.PerspectiveCamera(35, 640 / 480, size / 100, size * 100);
+camera.position.set(centre.x + 0.8 * size, centre.y + 0.3 * size, centre.z + 1.0 * size);
+camera.lookAt(centre);
+renderer.render(scene, camera);
+window.drawn = true;
+</script></body></html>`;
+
+/// Draws glTF `file` at `seconds` with three.js in headless Chromium and saves FILE.png beside
+/// it. Returns { problems: [...], picture }: console errors, and a picture with too little drawn.
+export async function renderInBrowser(file, seconds, chromium = "/usr/bin/chromium") {
+  const server = http.createServer((request, response) => {
+    const url = decodeURIComponent(request.url);
+    if (url === "/favicon.ico") return response.writeHead(204).end();
+    const target = url === "/" ? null : url === "/model.glb" ? file :
+      url.startsWith("/three/") ? path.join(threeRoot, path.normalize(url.slice(7))) : undefined;
+    if (target === null) {
+      response.writeHead(200, { "content-type": "text/html" });
+      return response.end(page(seconds));
+    }
+    if (!target || !fs.existsSync(target)) {
+      response.writeHead(404);
+      return response.end();
+    }
+    response.writeHead(200, { "content-type": target.endsWith(".js") ? "text/javascript" : "model/gltf-binary" });
+    response.end(fs.readFileSync(target));
+  });
+  await new Promise((resolve) => server.listen(0, "127.0.0.1", resolve));
+  const browser = await puppeteer.launch({
+    executablePath: chromium,
+    headless: true,
+    args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+  });
+  const problems = [];
+  const picture = file.replace(/\.glb$/, ".png");
+  try {
+    const tab = await browser.newPage();
+    await tab.setViewport({ width: 640, height: 480 });
+    tab.on("pageerror", (e) => problems.push(String(e)));
+    tab.on("console", (m) => m.type() === "error" && problems.push(m.text()));
+    await tab.goto(`http://127.0.0.1:${server.address().port}/`, { waitUntil: "load" });
+    await tab.waitForFunction(() => window.drawn === true, { timeout: 20000 });
+    await tab.screenshot({ path: picture });
+    // The bone mesh is grey-blue and lit: some thousands of its pixels, not the white background.
+    const shaded = await tab.evaluate(() => {
+      const c = document.querySelector("canvas");
+      const copy = document.createElement("canvas");
+      copy.width = c.width;
+      copy.height = c.height;
+      const g = copy.getContext("2d");
+      g.drawImage(c, 0, 0);
+      const data = g.getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let k = 0; k < data.length; k += 4) n += data[k + 2] > data[k] + 12 && data[k + 2] < 250;
+      return n;
+    });
+    if (shaded < 2000) problems.push(`only ${shaded} pixels of the bone mesh drawn`);
+  } catch (e) {
+    problems.push(String(e));
+  } finally {
+    await browser.close();
+    server.close();
+  }
+  return { problems, picture };
 }

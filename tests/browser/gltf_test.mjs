@@ -1,12 +1,13 @@
 // glTF exports of every kind of clip in the shared data (Bandai Namco, CMU, the CMU-skeleton
 // styles, PyMO's sample, the edge cases), and the glTF that synth, path and period --loop-out
 // write, each checked by the Khronos validator and by three.js against `graphbuild fk`
-// (gltf_checks.mjs). Synthesized motion is written as BVH too, with the same seed, for fk.
+// (gltf_checks.mjs). Synthesized motion is written as BVH too, with the same seed, for fk. Three
+// exports are drawn by three.js in headless Chromium, their screenshots kept in WORK_DIR.
 //   node gltf_test.mjs GRAPHBUILD DATA_DIR WORK_DIR
 import { execFileSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
-import { checkGltf } from "./gltf_checks.mjs";
+import { checkGltf, renderInBrowser } from "./gltf_checks.mjs";
 
 const [graphbuild, dataDir, work] = process.argv.slice(2);
 fs.rmSync(work, { recursive: true, force: true });
@@ -63,7 +64,16 @@ for (const [name, args] of [
   run(...args, ...(name === "period" ? [glb] : ["--out", glb]));
   await check(glb, bvh);
 }
+// Three of them rendered by three.js in headless Chromium, for the eye: screenshots in WORK_DIR.
+const rendered = [path.join(work, "synth.glb"), path.join(work, path.basename(clips[2], ".bvh") + ".glb"),
+                  path.join(work, "01_01.glb")];
+for (const file of rendered) {
+  const { problems, picture } = await renderInBrowser(file, 1.0);
+  console.log(`${problems.length ? "FAILED" : "ok"}  ${path.basename(file)} drawn by three.js in Chromium: ${picture}`);
+  for (const p of problems) console.log(`      ${p}`);
+  failures += problems.length > 0;
+}
 if (failures) {
-  console.error(`FAILED: ${failures} of ${clips.length + 3} glTF files`);
+  console.error(`FAILED: ${failures} of ${clips.length + 3 + rendered.length} glTF checks`);
   process.exit(1);
 }
