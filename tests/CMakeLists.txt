@@ -105,3 +105,17 @@ foreach(header ${public_headers})
 endforeach()
 add_library(headers_alone OBJECT ${header_sources})
 target_link_libraries(headers_alone PRIVATE motion::motion motion_warnings)
+
+if(MOTION_PYTHON)
+  # The Python module against the command line (tests/python, pytest from Debian's python3-pytest).
+  add_test(NAME python.pytest
+    COMMAND ${MOTION_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:motiongraph_python>;MOTION_DATA_DIR=${MOTION_DATA_DIR};GRAPHBUILD=$<TARGET_FILE:graphbuild>")
+  # `import motiongraph` from an installed tree: the build installed into a scratch prefix.
+  add_test(NAME python.installed
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/python_install
+            -DSITE=${MOTION_PYTHON_INSTALL_DIR} -DPYTHON=${MOTION_PYTHON_EXECUTABLE}
+            -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/python/walkthrough.py -DDATA_DIR=${MOTION_DATA_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/python/installed.cmake)
+endif()
