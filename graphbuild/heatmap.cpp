@@ -5,10 +5,10 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <memory>
 #include <regex>
@@ -172,25 +172,28 @@ struct tick {
     std::string label, second_label;
 };
 
-std::vector<tick> axis_ticks(const heatmap_axis& axis, int cells) {
+/// The ticks of an axis over `frames` frames drawn `per_cell` to a cell.
+std::vector<tick> axis_ticks(const heatmap_axis& axis, int frames, int per_cell) {
     std::vector<tick> ticks;
     if (!axis.labels.empty()) {
-        for (int k = 0; k < cells; ++k) ticks.push_back({k + 0.5, axis.labels[k], ""});
+        for (int k = 0; k < frames; ++k) ticks.push_back({k + 0.5, axis.labels[k], ""});
         return ticks;
     }
+    const int cells = frames;
     // A round number of seconds between ticks where that is a whole number of frames (0.5 s at
     // 30 fps), else a round number of frames.
     int step = std::max(1, static_cast<int>(nice_step(std::max(cells, 1), 7)));
     if (axis.frame_time > 0) {
-        const double frames = nice_step(std::max(cells, 1) * axis.frame_time, 7) / axis.frame_time;
-        if (frames >= 1 && std::abs(frames - std::round(frames)) < 1e-6 * frames)
-            step = static_cast<int>(std::round(frames));
+        const double in_frames = nice_step(std::max(cells, 1) * axis.frame_time, 7) / axis.frame_time;
+        if (in_frames >= 1 && std::abs(in_frames - std::round(in_frames)) < 1e-6 * in_frames)
+            step = static_cast<int>(std::round(in_frames));
     }
     const int first = axis.first_frame, last = axis.first_frame + cells - 1;
     for (int f = (first + step - 1) / step * step; f <= last; f += step) {
         std::array<char, 32> seconds{};
         std::snprintf(seconds.data(), seconds.size(), "%.3g s", f * axis.frame_time);
-        ticks.push_back({f - first + 0.5, std::to_string(f), axis.frame_time > 0 ? seconds.data() : ""});
+        ticks.push_back(
+            {(f - first + 0.5) / per_cell, std::to_string(f), axis.frame_time > 0 ? seconds.data() : ""});
     }
     return ticks;
 }
@@ -203,6 +206,10 @@ std::string row_label(const tick& t) {
 /// The figure's layout, in pixels.
 struct layout {
     int cell = 1;
+    /// Frames per cell (a long clip's map is drawn with each cell the least of a block of frames)
+    /// and the frames along each axis.
+    int per_cell = 1, row_frames = 0, column_frames = 0;
+    double below = 0, bar_labels = 0;  ///< the column labels' height, the colour bar labels' width
     double left = 0, top = 0, plot_width = 0, plot_height = 0, bar_left = 0, bar_height = 0;
     double legend_top = 0;
     int width = 0, height = 0;
@@ -229,8 +236,11 @@ std::vector<legend_item> legend_items(const heatmap_figure& f) {
 
 constexpr double legend_swatch = 22, legend_gap = 18;
 
-layout lay_out(const heatmap_figure& f, const pen& measure, const colour_map& colours) {
+/// `f` is the figure as drawn: per_cell frames to a cell, of row_frames x column_frames.
+layout lay_out(const heatmap_figure& f, int per_cell, int row_frames, int column_frames, const pen& measure,
+               const colour_map& colours) {
     layout l;
+    l.per_cell = per_cell, l.row_frames = row_frames, l.column_frames = column_frames;
     const int rows = static_cast<int>(f.values.rows()), cols = static_cast<int>(f.values.cols());
     l.cell = std::clamp(static_cast<int>(std::lround(560.0 / std::max({rows, cols, 1}))), 1, 48);
     if (f.print_values) l.cell = std::max(l.cell, 40);
@@ -238,29 +248,27 @@ layout lay_out(const heatmap_figure& f, const pen& measure, const colour_map& co
     l.plot_height = rows * l.cell;
 
     double row_labels = 0;
-    for (const auto& t : axis_ticks(f.rows, rows))
+    for (const auto& t : axis_ticks(f.rows, row_frames, per_cell))
         row_labels = std::max(row_labels, measure.width(row_label(t), tick_size));
     double column_labels = 0;
-    for (const auto& t : axis_ticks(f.columns, cols))
+    for (const auto& t : axis_ticks(f.columns, column_frames, per_cell))
         column_labels = std::max(column_labels, measure.width(t.label, tick_size));
     l.left = 12 + title_size + 10 + row_labels + tick_length + 4;
     l.top = f.title.empty() ? 14 : 14 + heading_size + 14;
     // Column labels of a table stand at 45 degrees; a frame axis has two lines (frame, seconds).
-    const double below = f.columns.labels.empty()
-                             ? tick_length + 4 + tick_size + 4 + label_size
-                             : tick_length + 4 + column_labels * std::sqrt(0.5) + tick_size;
-    double bar_labels = 0;
+    l.below = f.columns.labels.empty() ? tick_length + 4 + tick_size + 4 + label_size
+                                       : tick_length + 4 + column_labels * std::sqrt(0.5) + tick_size;
     for (const double v : colours.ticks())
-        bar_labels = std::max(bar_labels, measure.width(format_number(v), tick_size));
+        l.bar_labels = std::max(l.bar_labels, measure.width(format_number(v), tick_size));
     l.bar_left = l.left + l.plot_width + 24;
     l.bar_height = std::max(l.plot_height, 200.0);
-    const double right = 24 + 16 + tick_length + 4 + bar_labels + 10 + title_size + 12;
+    const double right = 24 + 16 + tick_length + 4 + l.bar_labels + 10 + title_size + 12;
 
     const auto items = legend_items(f);
     double legend_width = 0;
     for (const auto& item : items)
         legend_width += legend_swatch + 6 + measure.width(item.text, tick_size) + legend_gap;
-    const double axis_bottom = l.top + l.plot_height + below + 8 + title_size + 10;
+    const double axis_bottom = l.top + l.plot_height + l.below + 8 + title_size + 10;
     l.legend_top = axis_bottom;
     const double legend_height = items.empty() ? 0 : tick_size + 16;
     const double title_width = measure.width(f.title, heading_size, true);
@@ -310,6 +318,10 @@ void draw(cairo_t* cr, const heatmap_figure& f, const layout& l, const colour_ma
         const int w = static_cast<int>(l.plot_width), h = static_cast<int>(l.plot_height);
         std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> image(
             cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h), &cairo_surface_destroy);
+        if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS)
+            throw std::runtime_error(std::string("cairo could not make the map's ") + std::to_string(w) +
+                                     " x " + std::to_string(h) +
+                                     " image: " + cairo_status_to_string(cairo_surface_status(image.get())));
         cairo_surface_flush(image.get());
         unsigned char* data = cairo_image_surface_get_data(image.get());
         const int stride = cairo_image_surface_get_stride(image.get());
@@ -334,6 +346,7 @@ void draw(cairo_t* cr, const heatmap_figure& f, const layout& l, const colour_ma
     if (f.print_values)
         for (int r = 0; r < rows; ++r)
             for (int c = 0; c < cols; ++c) {
+                if (!std::isfinite(f.values(r, c))) continue;
                 const double t = colours.position(f.values(r, c));
                 p.text(format_number(f.values(r, c)), l.left + (c + 0.5) * cell, l.top + (r + 0.5) * cell,
                        0.5, 0.5, label_size, t < 0.6 ? white : black);
@@ -384,22 +397,18 @@ void draw(cairo_t* cr, const heatmap_figure& f, const layout& l, const colour_ma
 
     // The axes: ticks, labels and titles.
     const double bottom = l.top + l.plot_height;
-    double below = 0;
-    for (const auto& t : axis_ticks(f.columns, cols)) {
+    for (const auto& t : axis_ticks(f.columns, l.column_frames, l.per_cell)) {
         const double x = l.left + t.at * cell;
         cairo_move_to(cr, x, bottom + 0.5);
         cairo_rel_line_to(cr, 0, tick_length);
         if (f.columns.labels.empty()) {
             p.text(t.label, x, bottom + tick_length + 4, 0.5, 0, tick_size, black);
             p.text(t.second_label, x, bottom + tick_length + 4 + tick_size + 4, 0.5, 0, label_size, grey);
-            below = tick_length + 4 + tick_size + 4 + label_size;
         } else {
             p.text(t.label, x, bottom + tick_length + 4, 1, 0.5, tick_size, black, false, -M_PI / 4);
-            below =
-                std::max(below, tick_length + 4 + p.width(t.label, tick_size) * std::sqrt(0.5) + tick_size);
         }
     }
-    for (const auto& t : axis_ticks(f.rows, rows)) {
+    for (const auto& t : axis_ticks(f.rows, l.row_frames, l.per_cell)) {
         const double y = l.top + t.at * cell;
         cairo_move_to(cr, l.left - 0.5, y);
         cairo_rel_line_to(cr, -tick_length, 0);
@@ -407,7 +416,7 @@ void draw(cairo_t* cr, const heatmap_figure& f, const layout& l, const colour_ma
     }
     cairo_set_line_width(cr, 1);
     cairo_stroke(cr);
-    p.text(f.columns.title, l.left + l.plot_width / 2, bottom + below + 8, 0.5, 0, title_size, black);
+    p.text(f.columns.title, l.left + l.plot_width / 2, bottom + l.below + 8, 0.5, 0, title_size, black);
     p.text(f.rows.title, 12, l.top + l.plot_height / 2, 0.5, 0, title_size, black, false, -M_PI / 2);
 
     // The colour bar, top the highest value, and its ticks.
@@ -421,18 +430,16 @@ void draw(cairo_t* cr, const heatmap_figure& f, const layout& l, const colour_ma
     cairo_pattern_destroy(ramp);
     cairo_set_source_rgb(cr, black.r, black.g, black.b);
     cairo_stroke(cr);
-    double bar_labels = 0;
     for (const double v : colours.ticks()) {
         const double y = l.top + (1 - colours.position(v)) * l.bar_height;
         cairo_move_to(cr, l.bar_left + 16, y);
         cairo_rel_line_to(cr, tick_length, 0);
         p.text(format_number(v), l.bar_left + 16 + tick_length + 4, y, 0, 0.5, tick_size, black);
-        bar_labels = std::max(bar_labels, p.width(format_number(v), tick_size));
     }
     cairo_stroke(cr);
     p.text(f.value_name + (colours.log() ? " (log scale)" : ""),
-           l.bar_left + 16 + tick_length + 4 + bar_labels + 10, l.top + l.bar_height / 2, 0.5, 0, title_size,
-           black, false, -M_PI / 2);
+           l.bar_left + 16 + tick_length + 4 + l.bar_labels + 10, l.top + l.bar_height / 2, 0.5, 0,
+           title_size, black, false, -M_PI / 2);
 
     // The legend, a row under the map.
     double x = l.left;
@@ -488,19 +495,52 @@ std::string renumber_svg_ids(const std::string& svg) {
     return renumbered;
 }
 
-void write_heatmap_to(std::ostream& out, const heatmap_figure& figure, figure_format format) {
+/// A long clip's figure with `per_cell` frames to a cell: each cell the least of its block (so
+/// that low scores, where transitions are, stay in sight), the marks moved with their cells.
+heatmap_figure in_blocks(const heatmap_figure& f, int per_cell) {
+    heatmap_figure shown = f;
+    const auto cells = [&](Eigen::Index frames) { return (frames + per_cell - 1) / per_cell; };
+    shown.values.setConstant(cells(f.values.rows()), cells(f.values.cols()),
+                             std::numeric_limits<float>::quiet_NaN());
+    for (Eigen::Index r = 0; r < f.values.rows(); ++r)
+        for (Eigen::Index c = 0; c < f.values.cols(); ++c) {
+            float& cell = shown.values(r / per_cell, c / per_cell);
+            const float v = f.values(r, c);
+            if (std::isfinite(v) && !(cell <= v)) cell = v;
+        }
+    for (auto* marks : {&shown.candidates, &shown.transitions, &shown.curve})
+        for (auto& [r, c] : *marks) r /= per_cell, c /= per_cell;
+    return shown;
+}
+
+/// The most cells along a side: a longer clip's frames are drawn several to a cell (cairo's
+/// images stop at 32767 pixels a side, and a map much larger than a screen helps nobody).
+constexpr int max_cells = 2048;
+
+void write_heatmap_to(std::ostream& out, const heatmap_figure& original, figure_format format) {
+    const int row_frames = static_cast<int>(original.values.rows());
+    const int column_frames = static_cast<int>(original.values.cols());
+    const bool frames = original.rows.labels.empty() && original.columns.labels.empty();
+    const int per_cell =
+        frames ? std::max(1, (std::max(row_frames, column_frames) + max_cells - 1) / max_cells) : 1;
+    const heatmap_figure reduced = per_cell > 1 ? in_blocks(original, per_cell) : heatmap_figure{};
+    const heatmap_figure& figure = per_cell > 1 ? reduced : original;
     const colour_map colours(figure.values, figure.scale);
     // Text is measured on a scratch surface, so that PNG and SVG get the same layout.
     std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> scratch(
         cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1), &cairo_surface_destroy);
     std::unique_ptr<cairo_t, decltype(&cairo_destroy)> measuring(cairo_create(scratch.get()), &cairo_destroy);
-    const layout l = lay_out(figure, pen(measuring.get()), colours);
+    const layout l = lay_out(figure, per_cell, row_frames, column_frames, pen(measuring.get()), colours);
 
     std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
         format == figure_format::svg
             ? cairo_svg_surface_create_for_stream(write_to_stream, &out, l.width, l.height)
             : cairo_image_surface_create(CAIRO_FORMAT_RGB24, l.width, l.height),
         &cairo_surface_destroy);
+    if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error(std::string("cairo could not make a ") + std::to_string(l.width) + " x " +
+                                 std::to_string(l.height) +
+                                 " picture: " + cairo_status_to_string(cairo_surface_status(surface.get())));
     {
         std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
         draw(cr.get(), figure, l, colours);
@@ -520,13 +560,6 @@ void write_heatmap_to(std::ostream& out, const heatmap_figure& figure, figure_fo
 }
 
 }  // namespace
-
-figure_format figure_format_of(const std::filesystem::path& path) {
-    std::string extension = path.extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    return extension == ".svg" ? figure_format::svg : figure_format::png;
-}
 
 void write_heatmap(std::ostream& out, const heatmap_figure& figure, figure_format format) {
     if (format == figure_format::svg) {

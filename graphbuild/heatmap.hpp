@@ -4,7 +4,6 @@
 // marks a few pixels wide (docs/cli.md, "Heatmaps").
 
 #include <Eigen/Core>
-#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -15,15 +14,12 @@ namespace graphbuild {
 
 enum class figure_format { png, svg };
 
-/// svg for a name ending in .svg (any case), png for any other.
-figure_format figure_format_of(const std::filesystem::path& path);
-
 /// One axis of a heatmap: the frames of a clip, or named rows (a table of clips).
 struct heatmap_axis {
-    std::string title;                ///< the clip's name, or what the labels are
+    std::string title;                ///< under or beside the axis: the clip's name and the unit
     double frame_time = 0;            ///< seconds per frame, > 0 for a frame axis: ticks give both
     int first_frame = 0;              ///< the clip's frame at row or column 0
-    std::vector<std::string> labels;  ///< one per row or column, instead of frame numbers
+    std::vector<std::string> labels;  ///< one per row or column (exactly), instead of frame numbers
 };
 
 /// The axis of a clip's frames at `frame_time` seconds each, from `first_frame`.
@@ -41,7 +37,7 @@ enum class colour_scale {
 };
 
 struct heatmap_figure {
-    Eigen::MatrixXf values;  ///< row r drawn r-th from the top, column c c-th from the left
+    Eigen::MatrixXf values;  ///< row r drawn r-th from the top, column c c-th from the left; NaN grey
     heatmap_axis rows, columns;
     std::string title;  ///< above the map
     std::string value_name = "score";
@@ -53,11 +49,14 @@ struct heatmap_figure {
     /// (row, column) in order: a red line through them, broken where it steps more than a cell
     /// (a curve that wraps around the map's edges)
     std::vector<std::pair<int, int>> curve;
-    bool print_values = false;                     ///< each cell's value written in it (small tables)
+    bool print_values = false;  ///< each cell's value written in it (small tables)
 };
 
 /// Draws the figure. Cells are square, about 560 pixels over the longer side (at least 1, at
-/// most 48; tables with printed values at least 40). Same figure, same bytes.
+/// most 48; tables with printed values at least 40); a clip longer than 2048 frames is drawn
+/// several frames to a cell, each cell the least of its block. Same figure, same bytes. Throws
+/// std::runtime_error if cairo cannot draw it (out of memory); a failed stream is left to the
+/// caller to report.
 void write_heatmap(std::ostream& out, const heatmap_figure& figure, figure_format format);
 
 }  // namespace graphbuild

@@ -102,8 +102,9 @@ std::vector<Eigen::Vector3d> gltf_positions(const tinygltf::Model& model, int po
 
 }  // namespace
 
-TEST_CASE("a glTF export holds the skeleton, a skin bound in the rest pose and the clip's animation",
-          "[gltf][data]") {
+TEST_CASE(
+    "a glTF export holds the skeleton, a skin bound in the first frame's translations and the animation",
+    "[gltf][data]") {
     for (const char* name : {"locomotion/bandai_namco_2_normal/dataset-2_run_normal_001.bvh",
                              "cmu/131_02.bvh", "edge_cases/deep_motion_editing/rest.bvh"}) {
         INFO(name);
@@ -130,13 +131,14 @@ TEST_CASE("a glTF export holds the skeleton, a skin bound in the rest pose and t
         REQUIRE(model.scenes.size() == 1);
         CHECK(model.scenes[0].nodes == std::vector<int>{0, points});
 
-        // The skin: every point, each inverse bind matrix taking its rest position to the origin.
+        // The skin: every point, each inverse bind matrix taking its bind position (the first
+        // frame's translations, no rotation) to the origin.
         REQUIRE(model.skins.size() == 1);
         CHECK(static_cast<int>(model.skins[0].joints.size()) == points);
         const std::vector<float> binds = floats(model, model.skins[0].inverseBindMatrices);
         for (int p = 0; p < points; ++p) {
             Eigen::Vector3d rest = Eigen::Vector3d::Zero();
-            for (int q = p; q >= 0; q = c.skeleton.points[q].parent) rest += c.skeleton.points[q].offset;
+            for (int q = p; q >= 0; q = c.skeleton.points[q].parent) rest += c.translations_at(0)[q];
             const Eigen::Map<const Eigen::Matrix4f> bind(binds.data() + 16 * p);
             const Eigen::Vector4f moved = bind * Eigen::Vector4f(static_cast<float>(rest.x() * metres),
                                                                  static_cast<float>(rest.y() * metres),

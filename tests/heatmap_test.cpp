@@ -1,11 +1,13 @@
 // The command line's heatmaps (graphbuild/heatmap.hpp), read back as pixels with cairo: the marks
 // in their colours, the log scale, the formats.
 
+#include "heatmap.hpp"
+
 #include <cairo.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <heatmap.hpp>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -76,6 +78,7 @@ graphbuild::heatmap_figure decades() {
 
 constexpr rgb8 transition_red{255, 46, 46}, candidate_cyan{51, 217, 255}, white{255, 255, 255};
 constexpr rgb8 viridis_middle{33, 144, 141};  // the ramp's middle stop
+constexpr rgb8 viridis_bottom{68, 1, 84}, grey_cell{128, 128, 128};
 
 }  // namespace
 
@@ -83,8 +86,8 @@ TEST_CASE("heatmaps draw kept transitions red, candidates cyan and the threshold
           "[heatmap]") {
     graphbuild::heatmap_figure plain = decades();
     const picture before = decode_png(drawn(plain));
-    CHECK(before.count(transition_red) == 0);
-    CHECK(before.count(candidate_cyan) == 0);
+    CHECK(before.count(transition_red, 40) == 0);
+    CHECK(before.count(candidate_cyan, 40) == 0);
 
     graphbuild::heatmap_figure marked = plain;
     marked.transitions = {{10, 10}, {30, 50}};
@@ -121,16 +124,44 @@ TEST_CASE("heatmaps are the same bytes for the same figure, as PNG or SVG", "[he
     CHECK(svg.rfind("<?xml", 0) == 0);
     CHECK(svg.find("<svg") != std::string::npos);
     CHECK(svg == drawn(f, graphbuild::figure_format::svg));
-    CHECK(graphbuild::figure_format_of("maps/a.SVG") == graphbuild::figure_format::svg);
-    CHECK(graphbuild::figure_format_of("maps/a.png") == graphbuild::figure_format::png);
+}
 
-    // A table: labels instead of frames, values printed, a linear scale.
+TEST_CASE("tables print their values, missing ones are grey, and one cell or a long clip draws too",
+          "[heatmap]") {
+    // A table: labels instead of frames, a linear scale: 0 off the diagonal (dark), 1 on it.
     graphbuild::heatmap_figure table;
     table.values = Eigen::MatrixXf::Identity(3, 3);
+    table.values(0, 2) = std::numeric_limits<float>::quiet_NaN();
     table.rows = table.columns = {"clip", 0, 0, {"walk", "run", "hop"}};
     table.scale = graphbuild::colour_scale::linear;
+    const picture quiet = decode_png(drawn(table));
     table.print_values = true;
-    const picture p = decode_png(drawn(table));
-    CHECK(p.width > 3 * 40);
-    CHECK(p.height > 3 * 40);
+    const picture printed = decode_png(drawn(table));
+    CHECK(printed.width > 3 * 40);
+    CHECK(printed.count(grey_cell, 0) >= 40 * 40);  // the missing pair, nothing written in it
+    // The values written in: the same picture but for some hundreds of pixels of text.
+    REQUIRE(printed.pixels.size() == quiet.pixels.size());
+    int differ = 0;
+    for (std::size_t k = 0; k < printed.pixels.size(); ++k)
+        differ += printed.pixels[k].r != quiet.pixels[k].r || printed.pixels[k].b != quiet.pixels[k].b;
+    CHECK(differ > 8 * 30);
+
+    graphbuild::heatmap_figure one;
+    one.values = Eigen::MatrixXf::Constant(1, 1, 2.5f);
+    one.rows = one.columns = {"clip", 0, 0, {"walk"}};
+    one.print_values = true;
+    CHECK(decode_png(drawn(one)).width > 40);
+
+    // 6000 frames against 100: three frames to a cell (at most 2048 cells a side), the least of
+    // each block drawn, so the one low pair still shows, and the mark on it.
+    graphbuild::heatmap_figure tall;
+    tall.values = Eigen::MatrixXf::Constant(6000, 100, 10.0f);
+    tall.values(4500, 50) = 0.01f;
+    tall.transitions = {{4500, 50}};
+    tall.rows = graphbuild::frame_axis("A", 1 / 30.0);
+    tall.columns = graphbuild::frame_axis("B", 1 / 30.0);
+    const picture p = decode_png(drawn(tall));
+    CHECK(p.height < 2048 + 300);
+    CHECK(p.count(viridis_bottom, 2) >= 1);  // the low pair's cell, the ramp's darkest colour
+    CHECK(p.count(transition_red, 40) >= 20);
 }

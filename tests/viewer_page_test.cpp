@@ -9,6 +9,7 @@
 #include <motion/input_error.hpp>
 #include <motion/kinematics.hpp>
 #include <motion/resample.hpp>
+#include <motion/settings_error.hpp>
 #include <motion/synthesis.hpp>
 #include <motion/viewer_page.hpp>
 #include <nlohmann/json.hpp>
@@ -103,8 +104,10 @@ TEST_CASE("the viewer page holds each motion from the origin, the walk's log and
         CHECK(share.get<double>() <= 1);
     }
 
-    // Refused, with nothing written: a log without its graph, a log of another graph, not three.js.
+    // Refused, with nothing written: no motions, a log without its graph, a log naming a clip the
+    // graph has not, a log of another walk than the first motion, not three.js.
     const auto refused = folder / "refused";
+    CHECK_THROWS_AS(motion::write_viewer_page({}, refused, {}), motion::settings_error);
     motion::viewer_contents no_graph = contents;
     no_graph.graph.reset();
     CHECK_THROWS_MATCHES(
@@ -115,6 +118,10 @@ TEST_CASE("the viewer page holds each motion from the origin, the walk's log and
     CHECK_THROWS_MATCHES(
         motion::write_viewer_page(other, refused, {}), motion::input_error,
         Catch::Matchers::Message("walk.log.json: segments[0]: clip 7 is not one of the graph's 3"));
+    motion::viewer_contents swapped = contents;
+    std::swap(swapped.motions[0], swapped.motions[1]);
+    CHECK_THROWS_WITH(motion::write_viewer_page(swapped, refused, {}),
+                      Catch::Matchers::Contains("the log belongs to the first motion"));
     CHECK_THROWS_AS(motion::write_viewer_page(contents, refused, {.three_js = folder / "motions.js"}),
                     motion::input_error);
     CHECK(!std::filesystem::exists(refused));

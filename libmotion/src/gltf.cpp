@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <motion/files.hpp>
 #include <motion/gltf.hpp>
 #include <motion/input_error.hpp>
@@ -68,12 +69,14 @@ class buffer_writer {
     tinygltf::Model& model_;
 };
 
-/// Every point's position in the rest pose (offsets only), file units.
-std::vector<Eigen::Vector3d> rest_positions(const skeleton& s) {
-    std::vector<Eigen::Vector3d> at(s.points.size());
-    for (std::size_t i = 0; i < s.points.size(); ++i) {
-        const auto& p = s.points[i];
-        at[i] = (p.parent < 0 ? Eigen::Vector3d::Zero() : at[p.parent]) + p.offset;
+/// Every point's position in the bind pose: the first frame's translations, no rotation, file
+/// units. (Not the OFFSETs: where a joint's position channels differ from its OFFSET, a bone
+/// modelled on the OFFSET would miss its child.)
+std::vector<Eigen::Vector3d> bind_positions(const clip& c) {
+    std::vector<Eigen::Vector3d> at(c.points());
+    for (int i = 0; i < c.points(); ++i) {
+        const int parent = c.skeleton.points[i].parent;
+        at[i] = (parent < 0 ? Eigen::Vector3d::Zero() : at[parent]) + c.translations_at(0)[i];
     }
     return at;
 }
@@ -168,8 +171,8 @@ tinygltf::Model gltf_model(const clip& c, const gltf_options& options) {
         (parent < 0 ? scene.nodes : model.nodes[parent].children).push_back(p);
     }
 
-    // The skin: every point a joint, bound in the rest pose.
-    const std::vector<Eigen::Vector3d> rest = rest_positions(c.skeleton);
+    // The skin: every point a joint. The mesh is modelled in the bind pose.
+    const std::vector<Eigen::Vector3d> rest = bind_positions(c);
     tinygltf::Skin skin;
     skin.name = c.name;
     skin.skeleton = scene.nodes.front();
@@ -190,7 +193,7 @@ tinygltf::Model gltf_model(const clip& c, const gltf_options& options) {
     for (int p = 0; p < points; ++p) {
         const int parent = c.skeleton.points[p].parent;
         if (parent < 0 || !c.skeleton.is_at_or_below(parent, pelvis)) continue;
-        if (c.skeleton.points[p].offset.norm() <= 0) continue;
+        if ((rest[p] - rest[parent]).norm() <= 0) continue;
         bones.add_bone(rest[parent] * scale, rest[p] * scale, options.bone_width, parent);
     }
     if (!bones.positions.empty()) {

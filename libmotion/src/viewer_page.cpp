@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <motion/files.hpp>
 #include <motion/graph_summary.hpp>
 #include <motion/input_error.hpp>
@@ -107,8 +109,19 @@ void viewer_page_settings::validate() const {
 void write_viewer_page(const viewer_contents& contents, const std::filesystem::path& folder,
                        const viewer_page_settings& settings) {
     settings.validate();
+    if (contents.motions.empty()) throw settings_error("motions", "must hold at least one motion to show");
     if (contents.log && !contents.graph)
         throw input_error(contents.log_source, "is a walk's log: the viewer needs the graph it walked too");
+    if (contents.log) {
+        // The log of another walk than the first motion would name the wrong clips at each time.
+        const clip& walk = contents.motions.front();
+        const double logged = contents.log->frames * contents.log->frame_time;
+        if (std::abs(logged - walk.duration()) > std::max(contents.log->frame_time, walk.frame_time) + 1e-9)
+            throw input_error(contents.log_source, "is the log of a " + std::to_string(logged) + " s walk; " +
+                                                       walk.source + " is " +
+                                                       std::to_string(walk.duration()) +
+                                                       " s (the log belongs to the first motion)");
+    }
     const std::string three = read_text_file(settings.three_js);
     if (three.find("THREE") == std::string::npos)
         throw input_error(settings.three_js.string(), "is not three.js (no THREE in it)");

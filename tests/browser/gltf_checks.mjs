@@ -47,10 +47,8 @@ export async function checkGltf(file, fk, metres, unit) {
     else if (objectOfNode[p].name !== THREE.PropertyBinding.sanitizeNodeName(fk.joints[p]))
       problems.push(`node ${p} is named ${objectOfNode[p].name}, not ${fk.joints[p]}`);
   }
-  if (gltf.animations.length !== 1 || problems.length) {
-    problems.push(`${gltf.animations.length} animations, expected 1`);
-    return { problems, summary: "" };
-  }
+  if (gltf.animations.length !== 1) problems.push(`${gltf.animations.length} animations, expected 1`);
+  if (problems.length) return { problems, summary: "" };
   const times = gltf.animations[0].tracks[0].times;
   const mixer = new THREE.AnimationMixer(gltf.scene);
   const action = mixer.clipAction(gltf.animations[0]);
@@ -158,7 +156,7 @@ export async function renderInBrowser(file, seconds, chromium = "/usr/bin/chromi
     args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
   });
   const problems = [];
-  const picture = file.replace(/\.glb$/, ".png");
+  const picture = file + ".png";
   try {
     const tab = await browser.newPage();
     await tab.setViewport({ width: 640, height: 480 });

@@ -1,8 +1,9 @@
-// The viewer in headless Chromium: a graph built from real walks, a synthesized walk with its log
-// and two source clips beside it. The page must load from its folder with no server and no
-// network, draw its first frame with no console error, move the figures when the time slider
-// moves, say what the log plays at that time, and show the graph's matrix and coverage.
-// Screenshots go to the artifacts folder.
+// The viewer in headless Chromium: a graph built from real walks, a 4 s synthesized walk with its
+// log and two longer source clips beside it. The page must load from its folder with no server
+// and no network, draw its first frame with no console error, move the figures when the time
+// slider moves, say what the log plays at that time (the walk looping while the clips play on),
+// end on the last frames, and show the graph's matrix and coverage; a page of one clip alone
+// too. Screenshots go to the artifacts folder.
 //   node viewer_test.mjs GRAPHBUILD DATA_DIR WORK_DIR [CHROMIUM]
 import { execFileSync } from "node:child_process";
 import fs from "node:fs";
@@ -24,8 +25,10 @@ const clips = fs.readdirSync(folder).filter((f) => f.includes("walk_normal")).so
 const graph = path.join(work, "graph.json"), walk = path.join(work, "walk.bvh"), log = path.join(work, "walk.log.json");
 const run = (...args) => execFileSync(graphbuild, args, { encoding: "utf8", stdio: ["ignore", "pipe", "pipe"] });
 run("build", ...clips, "--out", graph, "--quiet");
-run("synth", graph, "--seconds", "10", "--seed", "2", "--out", walk, "--log", log);
+run("synth", graph, "--seconds", "4", "--seed", "2", "--out", walk, "--log", log);
 run("view", walk, clips[0], clips[1], "--graph", graph, "--log", log, "--out", page);
+const alone = path.join(work, "alone");
+run("view", clips[2], "--out", alone);
 const graphJson = JSON.parse(fs.readFileSync(graph, "utf8"));
 const logJson = JSON.parse(fs.readFileSync(log, "utf8"));
 
@@ -60,16 +63,18 @@ try {
   };
   const early = await scrubTo(1);
   await tab.screenshot({ path: path.join(artifacts, "viewer_1s.png") });
-  const late = await scrubTo(7);
-  await tab.screenshot({ path: path.join(artifacts, "viewer_7s.png") });
-  check(Math.abs(early.time - 1) < 0.05 && Math.abs(late.time - 7) < 0.05, `the slider set the time to ${early.time} and ${late.time}, not 1 and 7`);
+  const late = await scrubTo(3.5);
+  await tab.screenshot({ path: path.join(artifacts, "viewer_3.5s.png") });
+  check(Math.abs(early.time - 1) < 0.05 && Math.abs(late.time - 3.5) < 0.05, `the slider set the time to ${early.time} and ${late.time}, not 1 and 3.5`);
   check(await tab.$eval("#play", (b) => b.textContent === "Play"), "scrubbing did not pause the playback");
   const moved = Math.max(...[0, 2].map((axis) => Math.abs(late.box.min[axis] - early.box.min[axis])));
-  check(moved > 0.5, `the figures' bounding box moved ${moved.toFixed(3)} length units between 1 s and 7 s of walking`);
+  check(moved > 0.5, `the figures' bounding box moved ${moved.toFixed(3)} length units between 1 s and 3.5 s of walking`);
+  await scrubTo(7);
   check(early.box.max[1] > 1, `the figures are ${early.box.max[1]} length units tall: not drawn`);
 
-  // What the log plays at 7 s, as the page says it.
-  const at = Math.floor(7 / logJson.frame_time + 1e-6);
+  // What the log plays at 7 s, as the page says it: the 4 s walk has looped (120 frames at the
+  // page's 30 fps) and is at its frame 90.
+  const at = Math.floor(7 / logJson.frame_time + 1e-6) % logJson.frames;
   const segment = logJson.segments.find((s) => at >= s.output[0] && at < s.output[1]);
   check(segment, "the log has no segment at 7 s");
   const nowPlaying = await text("#now-playing");
@@ -87,15 +92,34 @@ try {
   const coverage = await tab.$$eval("#coverage tr", (r) => r.length);
   check(coverage === graphJson.clips.length, `coverage has ${coverage} rows for ${graphJson.clips.length} clips`);
 
+  // The slider's end is every motion's last frame, or the looping walk's frame there.
+  await scrubTo(1e6);
+  const frames = await tab.$$eval("#motions .frame", (items) => items.map((i) => i.textContent));
+  const last = await tab.evaluate(() => VIEWER.motions.map((m) => m.frames));
+  const longest = Math.max(...last);
+  frames.forEach((text, k) => {
+    const expected = (longest - 1) % last[k];
+    check(text === `frame ${expected} of ${last[k]}`, `at the end motion ${k + 1} shows '${text}', not frame ${expected} of ${last[k]}`);
+  });
+
   // Play runs the time on.
   await tab.click("#play");
   await new Promise((r) => setTimeout(r, 600));
   const playing = await tab.evaluate(() => window.viewer.time);
-  check(playing > 7.05 || playing < 6.95, `after play the time stayed at ${playing}`);
+  // From the end Play starts again at 0.
+  check(playing > 0.1 && playing < 3, `0.6 s after Play at the end the time is ${playing}`);
+
+  // One clip alone: no log, no graph, no error.
+  await tab.goto("file://" + path.join(alone, "index.html"), { waitUntil: "load" });
+  await tab.waitForFunction(() => window.viewer && window.viewer.framesDrawn > 0, { timeout: 20000 });
+  await scrubTo(2);
+  check(await tab.$eval("#log-panel", (e) => e.hidden) && await tab.$eval("#graph-panel", (e) => e.hidden),
+        "the page of one clip shows a log or a graph panel");
+  await tab.screenshot({ path: path.join(artifacts, "viewer_one_clip.png") });
 
   check(remote.length === 0, "the page asked the network for " + remote.join(", "));
   check(errors.length === 0, "the page logged errors: " + errors.join("; "));
-  console.log(`viewer: first frame drawn, the figures moved ${moved.toFixed(2)} length units from 1 s to 7 s, ` +
+  console.log(`viewer: first frame drawn, the figures moved ${moved.toFixed(2)} length units from 1 s to 3.5 s, ` +
               `'${nowPlaying}' at 7 s, ${rows - 1} x ${rows - 1} matrix; screenshots in ${artifacts}`);
 } finally {
   await browser.close();

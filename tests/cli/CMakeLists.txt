@@ -61,7 +61,7 @@ cli_test(export_gltf EXIT 0 ARGS export ${bandai} --out ${work}/walk.gltf
 cli_test(export_not_gltf EXIT 2 ARGS export ${bandai} --out ${work}/export_named.bvh NO_FILE ${work}/export_named.bvh
          STDERR_MATCHES "^graphbuild: error: --out: expected a name ending in .glb or .gltf")
 cli_test(export_bad_unit EXIT 2 ARGS export ${bandai} --out ${work}/never.glb --metres-per-unit 0 NO_FILE ${work}/never.glb
-         STDERR_MATCHES "^graphbuild: error: --metres-per-unit: Value 0 not in range")
+         STDERR_MATCHES "^graphbuild: error: --metres-per-unit: must be in .0, 1e.06., got 0")
 cli_test(export_bad_frame EXIT 1 ARGS export ${work}/bad_frame.bvh --out ${work}/bad.glb NO_FILE ${work}/bad.glb
          STDERR "graphbuild: error: ${work}/bad_frame.bvh:15:1: frame 1 has 2 values, expected 3")
 cli_test(fk_huge_stride EXIT 0 ARGS fk ${bandai} --stride 1000000000 --out ${work}/fk_one.json FILE ${work}/fk_one.json "\"frame_indices\":\\[0\\]")

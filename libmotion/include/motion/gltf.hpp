@@ -21,7 +21,7 @@ struct gltf_options {
     double metres_per_unit = 0.01;
     /// The bones' width as a fraction of their length, in (0, 1].
     double bone_width = 0.15;
-    gltf_container container = gltf_container::binary;
+    gltf_container container = gltf_container::binary;  ///< for write_gltf; save_gltf goes by the name
 
     /// Throws settings_error naming the field out of range.
     void validate() const;
@@ -32,12 +32,14 @@ std::optional<gltf_container> gltf_container_of(const std::filesystem::path& pat
 
 /// Writes the clip as glTF 2.0, Y up as in the BVH, lengths times options.metres_per_unit.
 /// Every point (joints and end sites) is a node named as in the clip, in the clip's order, and a
-/// joint of one skin whose bind pose is the skeleton's rest pose (offsets, no rotation); the
-/// nodes' own transforms are the first frame. A mesh of one octahedral bone per parent and
-/// child below the pelvis is skinned to the parents. One animation, named as the clip: a
-/// rotation channel per joint with rotation channels, a translation channel per point whose
-/// position channels move, a key per frame at k * frame_time seconds, linear. Deterministic:
-/// the same clip and options give the same bytes.
+/// joint of one skin bound in the first frame's translations with no rotation; the nodes' own
+/// transforms are the first frame. A mesh of one octahedral bone per parent and child below the
+/// pelvis is skinned to the parents (none when no bone there has a length). One animation,
+/// named as the clip: a rotation channel per joint with rotation channels, a translation channel
+/// per point whose position channels move, a key per frame at k * frame_time seconds, linear
+/// (none for a clip with nothing to animate). Deterministic: the same clip and options give the
+/// same bytes. Throws settings_error for bad options, input_error for a clip without frames or
+/// with more than 65535 points.
 void write_gltf(const clip& c, std::ostream& out, const gltf_options& options = {});
 
 /// Writes the clip to `path` through a temporary file (write_file_atomically), the container

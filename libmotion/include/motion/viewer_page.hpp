@@ -22,10 +22,11 @@ struct viewer_page_settings {
 };
 
 struct viewer_contents {
-    /// Played side by side, in order, each from the origin (its first frame's pelvis moved there
-    /// on the floor), a body length apart; lengths in each clip's length unit.
+    /// Played side by side, a panel each, in order, each from the origin (its first frame's pelvis
+    /// moved there on the floor); lengths in each clip's length unit. At least one.
     std::vector<clip> motions;
-    /// What motions[0] played, segment by segment (synth --log, path --log): needs the graph.
+    /// What motions[0] played, segment by segment (synth --log, path --log): needs the graph, and
+    /// must be as long as motions[0] (within a frame).
     std::optional<walk_log> log;
     std::string log_source;  ///< the log's file, for errors
     /// The graph: its clip-by-clip transition counts and each clip's coverage.
@@ -33,9 +34,10 @@ struct viewer_contents {
 };
 
 /// Writes the page into `folder` (made if missing): index.html, viewer.js, viewer.css,
-/// three.min.js, and motions.js with the contents. All or nothing: throws input_error naming the
-/// log for one whose clips are not the graph's, or a log without a graph, and the folder for one
-/// that cannot be made, and writes nothing then.
+/// three.min.js, and motions.js with the contents. All or nothing: throws settings_error for no
+/// motions, input_error naming the log for a log without a graph, one naming clips the graph has
+/// not or one of another length than motions[0], and the folder for one that cannot be made, and
+/// writes nothing then.
 void write_viewer_page(const viewer_contents& contents, const std::filesystem::path& folder,
                        const viewer_page_settings& settings);
 

@@ -6,7 +6,8 @@
 const data = window.VIEWER;
 const $ = (id) => document.getElementById(id);
 const palette = [0x4878d0, 0xee854a, 0x6acc64, 0xd65f5f, 0x956cb4, 0x8c613c, 0xdc7ec0, 0x797979];
-const duration = Math.max(...data.motions.map((m) => m.seconds), 1 / data.fps);
+// From the first frame's time to the last's of the longest motion.
+const duration = Math.max(...data.motions.map((m) => (m.frames - 1) / data.fps), 0);
 
 // A figure: bones as cylinders and joints as spheres in the motion's colour.
 class Figure {
@@ -133,14 +134,19 @@ window.addEventListener("pointermove", (e) => {
   draw();
 });
 
-// The log: what the first motion plays now, and a strip of its segments.
+// The log: what the first motion plays now, and a strip of its segments over its length. A log
+// comes with its graph, whose clips give the strip its colours.
 const segments = data.log || [];
+const walkSeconds = data.motions[0].frames / data.fps;
 const clipColour = {};
-(data.graph ? data.graph.clips : [...new Set(segments.map((s) => s.from))]).forEach((name, k) => {
+(data.graph ? data.graph.clips : []).forEach((name, k) => {
   clipColour[name] = `hsl(${(k * 137.5) % 360}, 55%, 62%)`;
 });
+// The first motion's own time: it loops while a longer one plays on.
+const walkTime = (seconds) => panels[0].figure.frameAt(seconds) / data.fps;
 function segmentAt(seconds) {
-  return segments.find((s) => seconds >= s.begin && seconds < s.end) || segments[segments.length - 1];
+  const t = walkTime(seconds);
+  return segments.find((s) => t >= s.begin && t < s.end) || null;
 }
 function describe(s) {
   if (!s) return "";
@@ -152,19 +158,19 @@ function drawTimeline(seconds) {
   const canvas = $("timeline");
   const g = canvas.getContext("2d");
   g.clearRect(0, 0, canvas.width, canvas.height);
-  const x = (t) => (t / duration) * canvas.width;
+  const x = (t) => (t / walkSeconds) * canvas.width;
   for (const s of segments) {
     g.fillStyle = s.kind === "clip" ? clipColour[s.from] || "#999" : s.kind === "bridge" ? "#d62728" : "#222";
     g.fillRect(x(s.begin), s.kind === "clip" ? 6 : 2, Math.max(1, x(s.end) - x(s.begin)), s.kind === "clip" ? 24 : 32);
   }
   g.fillStyle = "#000";
-  g.fillRect(x(seconds) - 1, 0, 2, canvas.height);
+  g.fillRect(x(walkTime(seconds)) - 1, 0, 2, canvas.height);
 }
 if (data.log) {
   $("log-panel").hidden = false;
   $("timeline").addEventListener("click", (e) => {
     const box = e.target.getBoundingClientRect();
-    setTime(((e.clientX - box.left) / box.width) * duration);
+    setTime(((e.clientX - box.left) / box.width) * walkSeconds);
     pause();
   });
 }
