@@ -108,6 +108,11 @@ class TransitionCandidate:
     @property
     def score(self) -> float: ...
 
+def find_transitions(clips: Sequence[Clip], metric: Optional[Metric] = None, rule: str = "relative",
+                     relative_threshold: float = 1.0, percentile: float = 1.0, threshold: float = 0.0,
+                     radius: int = 1, blend_half: int = 4, threads: int = 0) -> list[TransitionCandidate]:
+    """Local minima under each clip pair's threshold whose blends fit. Releases the GIL."""
+
 class GraphBuildSettings:
     rule: str  # relative, percentile or absolute
     relative_threshold: float

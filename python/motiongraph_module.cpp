@@ -22,6 +22,7 @@
 #include <motion/scoring.hpp>
 #include <motion/settings_error.hpp>
 #include <motion/synthesis.hpp>
+#include <motion/transitions.hpp>
 #include <sstream>
 
 namespace py = pybind11;
@@ -339,6 +340,37 @@ PYBIND11_MODULE(motiongraph, m) {
                    std::to_string(c.from_frame) + " -> " + std::to_string(c.to_clip) + ":" +
                    std::to_string(c.to_frame) + ">";
         });
+
+    m.def(
+        "find_transitions",
+        [](const std::vector<motion::clip>& clips, const std::optional<motion::metric>& metric,
+           const std::string& rule, double relative_threshold, double percentile, double threshold,
+           int radius, int blend_half, int threads) {
+            motion::transition_search_options options;
+            if (rule == "relative")
+                options.rule = motion::threshold_rule::relative;
+            else if (rule == "percentile")
+                options.rule = motion::threshold_rule::percentile;
+            else if (rule == "absolute")
+                options.rule = motion::threshold_rule::absolute;
+            else
+                throw motion::settings_error("rule",
+                                             "must be relative, percentile or absolute, not '" + rule + "'");
+            options.relative_threshold = relative_threshold;
+            options.percentile = percentile;
+            options.threshold = threshold;
+            options.radius = radius;
+            options.blend_half = blend_half;
+            options.threads = threads;
+            const motion::metric chosen = metric_or_default(metric);
+            py::gil_scoped_release unlocked;
+            return motion::find_transition_candidates(features_of(clips, chosen), options).candidates;
+        },
+        "clips"_a, "metric"_a = py::none(), "rule"_a = "relative", "relative_threshold"_a = 1.0,
+        "percentile"_a = 1.0, "threshold"_a = 0.0, "radius"_a = 1, "blend_half"_a = 4, "threads"_a = 0,
+        "Transition candidates between every pair of clips (each with itself too): local minima of the "
+        "scores "
+        "under each pair's threshold whose blends fit, by clips, then frames.");
 
     py::class_<motion::graph_build_settings>(m, "GraphBuildSettings",
                                              "How build_graph works (docs/graph.md has every field).")

@@ -3,10 +3,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-tests
-config=(-DCMAKE_BUILD_TYPE=Release)
+config=(-DCMAKE_BUILD_TYPE=Release -DMOTION_PYTHON=ON)
 if [ "${1:-}" = "--sanitize" ]; then
+    # Without the Python module: an interpreter would need the sanitizers' runtime preloaded.
     build=build-sanitize
-    config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTION_SANITIZE=ON)
+    config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTION_SANITIZE=ON -DMOTION_PYTHON=OFF)
 fi
 cmake -S . -B "$build" "${config[@]}" -DMOTION_BUILD_TESTS=ON >/dev/null
 cmake --build "$build" -j "$(nproc)"

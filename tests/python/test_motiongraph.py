@@ -168,6 +168,12 @@ def test_a_graph_built_in_python_is_graphbuild_builds(tmp_path):
     assert ours["transitions"] == expected["transitions"]
     assert ours["nodes"] == expected["nodes"]
     assert len(graph.nodes) == len(expected["nodes"]) and len(graph.edges) == len(expected["edges"])
+    # The search alone finds the builder's candidates (its defaults are the builder's).
+    found = mg.find_transitions(clips, threads=2)
+    assert [(c.from_clip, c.from_frame, c.to_clip, c.to_frame) for c in found] == \
+        [(c.from_clip, c.from_frame, c.to_clip, c.to_frame) for c in graph.candidates]
+    with pytest.raises(mg.SettingsError, match="rule"):
+        mg.find_transitions(clips, rule="lowest")
     # Every transition the builder kept that is not a bridge is one of the candidates.
     candidates = {(c.from_clip, c.from_frame, c.to_clip, c.to_frame) for c in graph.candidates}
     kept = [(t["from_clip"], t["from_frame"], t["to_clip"], t["to_frame"]) for t in graph.transitions if not t["bridge"]]
