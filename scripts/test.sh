@@ -8,6 +8,7 @@ if [ "${1:-}" = "--sanitize" ]; then
     # Without the Python module: an interpreter would need the sanitizers' runtime preloaded.
     build=build-sanitize
     config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTION_SANITIZE=ON -DMOTION_PYTHON=OFF)
+    export LSAN_OPTIONS="suppressions=$(pwd)/tests/sanitizer/lsan.supp:print_suppressions=0"
 fi
 cmake -S . -B "$build" "${config[@]}" -DMOTION_BUILD_TESTS=ON >/dev/null
 cmake --build "$build" -j "$(nproc)"
