@@ -98,10 +98,13 @@ TEST_CASE("heatmaps draw kept transitions red, candidates cyan and the threshold
     // 6 pixels across (the cells here are 9 pixels).
     CHECK(after.count(transition_red, 40) >= 2 * 20);
     CHECK(after.count(candidate_cyan, 40) >= 3 * 15);
-    // The contour: about the map's 360 pixels of height, white, against a figure whose only other
-    // white is the background (outside the map) and the legend's.
-    CHECK(after.count(white, 0) - before.count(white, 0) >= 300);
-    CHECK(after.width >= before.width);
+    // The contour: about the map's 360 pixels of height, white. Against the same figure with a
+    // threshold under every score (no contour; the same legend but for its number).
+    graphbuild::heatmap_figure below_all = marked;
+    below_all.threshold = 1e-6;
+    const picture no_contour = decode_png(drawn(below_all));
+    REQUIRE(no_contour.pixels.size() == after.pixels.size());
+    CHECK(after.count(white, 60) - no_contour.count(white, 60) >= 300);
 }
 
 TEST_CASE("the log colour scale gives the middle decade the middle of the ramp, the linear one the bottom",
