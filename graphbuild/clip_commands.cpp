@@ -111,14 +111,10 @@ void add_compare_command(CLI::App& app) {
         const auto into = [](int frame, const motion::gait_period& p) {
             return ((frame - p.start_frame) % p.period_frames + p.period_frames) % p.period_frames;
         };
-        for (const auto& [i, j] : r.curve) figure.curve.emplace_back(into(i, r.period_a), into(j, r.period_b));
+        for (const auto& [i, j] : r.curve)
+            figure.curve.emplace_back(into(i, r.period_a), into(j, r.period_b));
         motion::output_files outputs;
-        if (!opts->png.empty())
-            outputs.add(opts->png,
-                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::png); });
-        if (!opts->svg.empty())
-            outputs.add(opts->svg,
-                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::svg); });
+        add_heatmap_outputs(outputs, opts->png, opts->svg, figure);
         outputs.commit();
         if (opts->json) {
             json j{{"a", opts->a},
@@ -182,12 +178,7 @@ void add_distances_command(CLI::App& app) {
         motion::output_files outputs;
         if (!opts->csv.empty())
             outputs.add(opts->csv, [&](std::ostream& out) { write_table_csv(out, names, table); });
-        if (!opts->png.empty())
-            outputs.add(opts->png,
-                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::png); });
-        if (!opts->svg.empty())
-            outputs.add(opts->svg,
-                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::svg); });
+        add_heatmap_outputs(outputs, opts->png, opts->svg, figure);
         outputs.commit();
         if (opts->json || (opts->csv.empty() && opts->png.empty() && opts->svg.empty()))
             std::cout << json{{"clips", names}, {"distances", table_json(table)}}.dump() << "\n";

@@ -571,4 +571,12 @@ void write_heatmap(std::ostream& out, const heatmap_figure& figure, figure_forma
     }
 }
 
+void add_heatmap_outputs(motion::output_files& outputs, const std::string& png, const std::string& svg,
+                         const heatmap_figure& figure) {
+    if (!png.empty())
+        outputs.add(png, [&figure](std::ostream& out) { write_heatmap(out, figure, figure_format::png); });
+    if (!svg.empty())
+        outputs.add(svg, [&figure](std::ostream& out) { write_heatmap(out, figure, figure_format::svg); });
+}
+
 }  // namespace graphbuild

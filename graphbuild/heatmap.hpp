@@ -4,6 +4,7 @@
 // marks a few pixels wide (docs/cli.md, "Heatmaps").
 
 #include <Eigen/Core>
+#include <motion/files.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -58,5 +59,10 @@ struct heatmap_figure {
 /// std::runtime_error if cairo cannot draw it (out of memory); a failed stream is left to the
 /// caller to report.
 void write_heatmap(std::ostream& out, const heatmap_figure& figure, figure_format format);
+
+/// Adds the figure to `outputs` as PNG at `png` and as SVG at `svg`, each unless its path is empty.
+/// `figure` must outlive outputs.commit().
+void add_heatmap_outputs(motion::output_files& outputs, const std::string& png, const std::string& svg,
+                         const heatmap_figure& figure);
 
 }  // namespace graphbuild

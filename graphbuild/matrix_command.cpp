@@ -69,12 +69,7 @@ void add_matrix_command(CLI::App& app) {
                 figure.candidates.emplace_back(minimum.i, minimum.j);
         }
         motion::output_files outputs;
-        if (!opts->png.empty())
-            outputs.add(opts->png,
-                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::png); });
-        if (!opts->svg.empty())
-            outputs.add(opts->svg,
-                        [&](std::ostream& out) { write_heatmap(out, figure, figure_format::svg); });
+        add_heatmap_outputs(outputs, opts->png, opts->svg, figure);
         if (!opts->csv.empty() || (opts->png.empty() && opts->svg.empty()))
             outputs.add(opts->csv.empty() ? "-" : opts->csv,
                         [&](std::ostream& out) { write_csv(out, scores); });

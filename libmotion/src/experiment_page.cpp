@@ -3,67 +3,48 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <limits>
 #include <motion/experiment_page.hpp>
 #include <motion/files.hpp>
 #include <motion/input_error.hpp>
-#include <motion/kinematics.hpp>
-#include <motion/resample.hpp>
 #include <motion/settings_error.hpp>
 #include <nlohmann/json.hpp>
 #include <string_view>
 #include <system_error>
 
 #include "experiment_page_files.hpp"
+#include "page_figure.hpp"
 
 namespace motion {
 namespace {
 
 using json = nlohmann::ordered_json;
 
-double rounded(double x) {
-    return std::round(x * 1000) / 1000;  // a thousandth of the length unit: the file stays small
-}
-
 /// The clip as the page draws it: bones between the points at or below the pelvis, positions
 /// per frame in length units, the average travel taken out and turned to walk toward +X.
 json page_motion(const clip& original, double fps) {
-    const clip c = at_rate(original, fps);
-    const world_motion m = forward_kinematics(c);
-    const int pelvis = find_pelvis(c);
-    const double unit = auto_length_unit(c.skeleton, pelvis);
-    std::vector<int> points, index(c.skeleton.size(), -1);
-    for (int k = 0; k < c.skeleton.size(); ++k)
-        if (c.skeleton.is_at_or_below(k, pelvis)) {
-            index[k] = static_cast<int>(points.size());
-            points.push_back(k);
-        }
-    json bones = json::array();
-    for (const int k : points)
-        if (k != pelvis) bones.push_back({index[k], index[c.skeleton.points[k].parent]});
-
-    const auto pelvis_at = [&](int f) { return m.positions_at(f)[pelvis]; };
+    const detail::page_figure figure = detail::make_page_figure(original, fps);
+    const clip& c = figure.motion;
+    const world_motion& m = figure.world;
+    const double unit = figure.unit;
+    const auto pelvis_at = [&](int f) { return m.positions_at(f)[figure.pelvis]; };
     const Eigen::Vector3d travel = pelvis_at(c.frames - 1) - pelvis_at(0);
     // Turned so that the travel points along +X; a walk on the spot keeps its heading.
     const double heading =
         std::hypot(travel.x(), travel.z()) > 0.5 * unit ? std::atan2(travel.z(), travel.x()) : 0;
     const Eigen::Matrix3d turn = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    double floor = std::numeric_limits<double>::infinity();
-    for (int f = 0; f < c.frames; ++f)
-        for (const int k : points) floor = std::min(floor, m.positions_at(f)[k].y());
     json positions = json::array();
     for (int f = 0; f < c.frames; ++f) {
         const double along = c.frames > 1 ? static_cast<double>(f) / (c.frames - 1) : 0;
         Eigen::Vector3d centre = pelvis_at(0) + along * travel;
-        centre.y() = floor;
-        for (const int k : points) {
+        centre.y() = figure.floor;
+        for (const int k : figure.points) {
             const Eigen::Vector3d p = turn * (m.positions_at(f)[k] - centre) / unit;
-            for (int axis = 0; axis < 3; ++axis) positions.push_back(rounded(p[axis]));
+            for (int axis = 0; axis < 3; ++axis) positions.push_back(detail::rounded_for_page(p[axis]));
         }
     }
     return {{"frames", c.frames},
-            {"points", points.size()},
-            {"bones", std::move(bones)},
+            {"points", figure.points.size()},
+            {"bones", figure.bones},
             {"positions", std::move(positions)}};
 }
 

@@ -1,16 +1,14 @@
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <motion/files.hpp>
 #include <motion/graph_summary.hpp>
 #include <motion/input_error.hpp>
-#include <motion/kinematics.hpp>
-#include <motion/resample.hpp>
 #include <motion/settings_error.hpp>
 #include <motion/viewer_page.hpp>
 #include <nlohmann/json.hpp>
 #include <system_error>
 
+#include "page_figure.hpp"
 #include "viewer_page_files.hpp"
 
 namespace motion {
@@ -18,44 +16,28 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-double rounded(double x) {
-    return std::round(x * 1000) / 1000;  // a thousandth of the length unit: the file stays small
-}
-
 /// The clip as the page draws it: bones between the points at or below the pelvis, positions per
 /// frame in length units, the first frame's pelvis at the origin on the floor (its lowest point
 /// over the clip at height 0), the way it goes kept.
 json page_motion(const clip& original, double fps) {
-    const clip c = at_rate(original, fps);
-    const world_motion m = forward_kinematics(c);
-    const int pelvis = find_pelvis(c);
-    const double unit = auto_length_unit(c.skeleton, pelvis);
-    std::vector<int> points, index(c.skeleton.size(), -1);
-    for (int k = 0; k < c.skeleton.size(); ++k)
-        if (c.skeleton.is_at_or_below(k, pelvis)) {
-            index[k] = static_cast<int>(points.size());
-            points.push_back(k);
-        }
-    json bones = json::array();
-    for (const int k : points)
-        if (k != pelvis) bones.push_back({index[k], index[c.skeleton.points[k].parent]});
-    double floor = std::numeric_limits<double>::infinity();
-    for (int f = 0; f < c.frames; ++f)
-        for (const int k : points) floor = std::min(floor, m.positions_at(f)[k].y());
-    Eigen::Vector3d origin = m.positions_at(0)[pelvis];
-    origin.y() = floor;
+    const detail::page_figure figure = detail::make_page_figure(original, fps);
+    const clip& c = figure.motion;
+    const world_motion& m = figure.world;
+    Eigen::Vector3d origin = m.positions_at(0)[figure.pelvis];
+    origin.y() = figure.floor;
     json positions = json::array();
     for (int f = 0; f < c.frames; ++f)
-        for (const int k : points) {
-            const Eigen::Vector3d p = (m.positions_at(f)[k] - origin) / unit;
-            for (int axis = 0; axis < 3; ++axis) positions.push_back(rounded(p[axis]));
+        for (const int k : figure.points) {
+            const Eigen::Vector3d p = (m.positions_at(f)[k] - origin) / figure.unit;
+            for (int axis = 0; axis < 3; ++axis) positions.push_back(detail::rounded_for_page(p[axis]));
         }
     return {{"name", original.name},
             {"frames", c.frames},
             {"seconds", c.frames * c.frame_time},
-            {"points", points.size()},
-            {"pelvis", index[pelvis]},
-            {"bones", std::move(bones)},
+            {"points", figure.points.size()},
+            {"pelvis",
+             std::find(figure.points.begin(), figure.points.end(), figure.pelvis) - figure.points.begin()},
+            {"bones", figure.bones},
             {"positions", std::move(positions)}};
 }
 
@@ -91,7 +73,8 @@ json page_graph(const motion_graph& graph) {
     json names = json::array(), coverage = json::array();
     for (const auto& c : summary.clips) {
         names.push_back(c.name);
-        coverage.push_back(c.frames > 0 ? rounded(static_cast<double>(c.frames_in_graph) / c.frames) : 0.0);
+        coverage.push_back(
+            c.frames > 0 ? detail::rounded_for_page(static_cast<double>(c.frames_in_graph) / c.frames) : 0.0);
     }
     return {{"clips", std::move(names)},
             {"coverage", std::move(coverage)},

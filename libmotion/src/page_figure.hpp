@@ -1,0 +1,53 @@
+#pragma once
+// What the web pages (the experiment, the viewer) draw of a clip: its points from the pelvis
+// down, joined by bones, at the page's rate.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <motion/clip.hpp>
+#include <motion/kinematics.hpp>
+#include <motion/resample.hpp>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+namespace motion::detail {
+
+struct page_figure {
+    clip motion;                   ///< at the page's rate
+    world_motion world;            ///< its forward kinematics
+    int pelvis = 0;                ///< a point of the clip
+    double unit = 1;               ///< its length unit, file units
+    std::vector<int> points;       ///< the clip's points at or below the pelvis, in order
+    nlohmann::ordered_json bones;  ///< [child, parent] pairs, as indices into points
+    double floor = 0;              ///< the lowest height a drawn point reaches, file units
+};
+
+inline page_figure make_page_figure(const clip& original, double fps) {
+    page_figure f;
+    f.motion = at_rate(original, fps);
+    f.world = forward_kinematics(f.motion);
+    f.pelvis = find_pelvis(f.motion);
+    f.unit = auto_length_unit(f.motion.skeleton, f.pelvis);
+    const skeleton& s = f.motion.skeleton;
+    std::vector<int> index(s.size(), -1);
+    for (int k = 0; k < s.size(); ++k)
+        if (s.is_at_or_below(k, f.pelvis)) {
+            index[k] = static_cast<int>(f.points.size());
+            f.points.push_back(k);
+        }
+    f.bones = nlohmann::ordered_json::array();
+    for (const int k : f.points)
+        if (k != f.pelvis) f.bones.push_back({index[k], index[s.points[k].parent]});
+    f.floor = std::numeric_limits<double>::infinity();
+    for (int frame = 0; frame < f.motion.frames; ++frame)
+        for (const int k : f.points) f.floor = std::min(f.floor, f.world.positions_at(frame)[k].y());
+    return f;
+}
+
+/// To a thousandth of the length unit: the pages' files stay small.
+inline double rounded_for_page(double x) {
+    return std::round(x * 1000) / 1000;
+}
+
+}  // namespace motion::detail
