@@ -12,7 +12,7 @@
 #include <system_error>
 
 #include "experiment_page_files.hpp"
-#include "page_figure.hpp"
+#include "web_page.hpp"
 
 namespace motion {
 namespace {
@@ -99,18 +99,7 @@ void write_experiment_page(const experiment& plan, const std::string& plan_sourc
                     {"clips", plan.clips},          {"trials", std::move(trials)},
                     {"motions", std::move(motions)}};
 
-    std::error_code error;
-    std::filesystem::create_directories(folder, error);
-    if (error || !std::filesystem::is_directory(folder))
-        throw input_error(folder.string(), "cannot be made a folder for the page" +
-                                               (error ? " (" + error.message() + ")" : std::string()));
-    output_files outputs;
-    for (const auto& [name, text] : detail::experiment_page_files)
-        outputs.add(folder / name, [text = text](std::ostream& out) { out << text; });
-    outputs.add(folder / "three.min.js", [&](std::ostream& out) { out << three; });
-    outputs.add(folder / "motions.js",
-                [&](std::ostream& out) { out << "window.EXPERIMENT = " << page.dump() << ";\n"; });
-    outputs.commit();
+    detail::write_page_folder(folder, detail::experiment_page_files, three, "EXPERIMENT", page);
 }
 
 }  // namespace motion

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <system_error>
 
-#include "page_figure.hpp"
 #include "viewer_page_files.hpp"
+#include "web_page.hpp"
 
 namespace motion {
 namespace {
@@ -116,18 +116,7 @@ void write_viewer_page(const viewer_contents& contents, const std::filesystem::p
         {"log", contents.log ? page_log(*contents.log, *contents.graph, contents.log_source) : json()},
         {"graph", contents.graph ? page_graph(*contents.graph) : json()}};
 
-    std::error_code error;
-    std::filesystem::create_directories(folder, error);
-    if (error || !std::filesystem::is_directory(folder))
-        throw input_error(folder.string(), "cannot be made a folder for the page" +
-                                               (error ? " (" + error.message() + ")" : std::string()));
-    output_files outputs;
-    for (const auto& [name, text] : detail::viewer_page_files)
-        outputs.add(folder / name, [text = text](std::ostream& out) { out << text; });
-    outputs.add(folder / "three.min.js", [&](std::ostream& out) { out << three; });
-    outputs.add(folder / "motions.js",
-                [&](std::ostream& out) { out << "window.VIEWER = " << page.dump() << ";\n"; });
-    outputs.commit();
+    detail::write_page_folder(folder, detail::viewer_page_files, three, "VIEWER", page);
 }
 
 }  // namespace motion

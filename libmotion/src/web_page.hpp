@@ -1,14 +1,22 @@
 #pragma once
-// What the web pages (the experiment, the viewer) draw of a clip: its points from the pelvis
-// down, joined by bones, at the page's rate.
+// What the web pages (the experiment, the viewer) share: the figure they draw of a clip (its
+// points from the pelvis down, joined by bones, at the page's rate) and how a page's folder is
+// written.
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <motion/clip.hpp>
+#include <motion/files.hpp>
+#include <motion/input_error.hpp>
 #include <motion/kinematics.hpp>
 #include <motion/resample.hpp>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
 #include <vector>
 
 namespace motion::detail {
@@ -43,6 +51,26 @@ inline page_figure make_page_figure(const clip& original, double fps) {
     for (int frame = 0; frame < f.motion.frames; ++frame)
         for (const int k : f.points) f.floor = std::min(f.floor, f.world.positions_at(frame)[k].y());
     return f;
+}
+
+/// Writes a page into `folder` (made if missing): its own files (name, text), three.js, and
+/// motions.js setting `window.<variable>` to `data`. All or nothing (output_files); throws
+/// input_error naming a folder that cannot be made.
+template <class Files>
+void write_page_folder(const std::filesystem::path& folder, const Files& files, const std::string& three,
+                       std::string_view variable, const nlohmann::ordered_json& data) {
+    std::error_code error;
+    std::filesystem::create_directories(folder, error);
+    if (error || !std::filesystem::is_directory(folder))
+        throw input_error(folder.string(), "cannot be made a folder for the page" +
+                                               (error ? " (" + error.message() + ")" : std::string()));
+    output_files outputs;
+    for (const auto& [name, text] : files)
+        outputs.add(folder / name, [text = text](std::ostream& out) { out << text; });
+    outputs.add(folder / "three.min.js", [&](std::ostream& out) { out << three; });
+    outputs.add(folder / "motions.js",
+                [&](std::ostream& out) { out << "window." << variable << " = " << data.dump() << ";\n"; });
+    outputs.commit();
 }
 
 /// To a thousandth of the length unit: the pages' files stay small.
