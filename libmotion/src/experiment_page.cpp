@@ -9,7 +9,6 @@
 #include <motion/settings_error.hpp>
 #include <nlohmann/json.hpp>
 #include <string_view>
-#include <system_error>
 
 #include "experiment_page_files.hpp"
 #include "web_page.hpp"

@@ -6,7 +6,6 @@
 #include <motion/settings_error.hpp>
 #include <motion/viewer_page.hpp>
 #include <nlohmann/json.hpp>
-#include <system_error>
 
 #include "viewer_page_files.hpp"
 #include "web_page.hpp"
