@@ -2,6 +2,7 @@
 #include <motion/bvh.hpp>
 #include <motion/files.hpp>
 #include <motion/graph_io.hpp>
+#include <motion/settings_error.hpp>
 #include <motion/viewer_page.hpp>
 #include <motion/walk_log.hpp>
 
@@ -36,6 +37,11 @@ void add_view_command(CLI::App& app) {
                         ", Debian's libjs-three)");
     cmd->callback([opts] {
         if (!opts->three.empty()) opts->page.three_js = opts->three;
+        try {
+            opts->page.validate();
+        } catch (const motion::settings_error& e) {
+            throw motion::settings_error(e.field() == "three_js" ? "--three" : "--" + e.field(), e.message());
+        }
         const auto files = clip_files(opts->files);
         std::vector<std::filesystem::path> inputs(files.begin(), files.end());
         inputs.insert(inputs.end(), {opts->graph, opts->log, opts->page.three_js});

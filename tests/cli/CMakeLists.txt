@@ -169,6 +169,8 @@ cli_test(view_log_needs_graph EXIT 2 NEEDS demo_walks ARGS view ${demo}/walk_nor
          --out ${work}/never_view STDERR_MATCHES "^graphbuild: error: --log requires --graph")
 cli_test(view_not_three EXIT 1 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh --three ${bandai} --out ${work}/never_view
          STDERR "graphbuild: error: ${bandai}: is not three.js (no THREE in it)" NO_FILE ${work}/never_view)
+cli_test(view_bad_fps EXIT 2 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh --fps nan --out ${work}/never_view
+         STDERR "graphbuild: error: --fps: must be in [1, 240]" NO_FILE ${work}/never_view)
 cli_test(view_page EXIT 0 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh --out ${work}/view
          STDERR_MATCHES "^viewer written: open .*/view/index.html in a browser \\(2 motions\\)"
          FILE ${work}/view/motions.js "^window.VIEWER = \\{\"fps\":30.0,\"motions\":\\[\\{\"name\":\"walk_normal\"")
