@@ -78,9 +78,7 @@ void write_experiment_page(const experiment& plan, const std::string& plan_sourc
             throw input_error(plan_source, "trials[" + std::to_string(t) +
                                                "].chosen: a plan has no choices yet; this is a votes file "
                                                "(give the plan from graphbuild design)");
-    const std::string three = read_text_file(settings.three_js);
-    if (three.find("THREE") == std::string::npos)
-        throw input_error(settings.three_js.string(), "is not three.js (no THREE in it)");
+    const std::string three = detail::read_three_js(settings.three_js);
 
     json trials = json::array();
     for (const auto& t : plan.trials) trials.push_back({{"shown", t.shown}});

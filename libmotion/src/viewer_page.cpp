@@ -32,7 +32,6 @@ json page_motion(const clip& original, double fps) {
         }
     return {{"name", original.name},
             {"frames", c.frames},
-            {"seconds", c.frames * c.frame_time},
             {"points", figure.points.size()},
             {"pelvis",
              std::find(figure.points.begin(), figure.points.end(), figure.pelvis) - figure.points.begin()},
@@ -104,9 +103,7 @@ void write_viewer_page(const viewer_contents& contents, const std::filesystem::p
                                                        std::to_string(walk.duration()) +
                                                        " s (the log belongs to the first motion)");
     }
-    const std::string three = read_text_file(settings.three_js);
-    if (three.find("THREE") == std::string::npos)
-        throw input_error(settings.three_js.string(), "is not three.js (no THREE in it)");
+    const std::string three = detail::read_three_js(settings.three_js);
     json motions = json::array();
     for (const clip& c : contents.motions) motions.push_back(page_motion(c, settings.fps));
     const json page{

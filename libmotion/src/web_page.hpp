@@ -53,6 +53,15 @@ inline page_figure make_page_figure(const clip& original, double fps) {
     return f;
 }
 
+/// The text of three.js (a script that defines THREE) to copy into a page; throws input_error
+/// naming a file that cannot be read or is not three.js.
+inline std::string read_three_js(const std::filesystem::path& path) {
+    std::string three = read_text_file(path);
+    if (three.find("THREE") == std::string::npos)
+        throw input_error(path.string(), "is not three.js (no THREE in it)");
+    return three;
+}
+
 /// Writes a page into `folder` (made if missing): its own files (name, text), three.js, and
 /// motions.js setting `window.<variable>` to `data`. All or nothing (output_files); throws
 /// input_error naming a folder that cannot be made.
