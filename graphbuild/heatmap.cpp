@@ -179,16 +179,15 @@ std::vector<tick> axis_ticks(const heatmap_axis& axis, int frames, int per_cell)
         for (int k = 0; k < frames; ++k) ticks.push_back({k + 0.5, axis.labels[k], ""});
         return ticks;
     }
-    const int cells = frames;
     // A round number of seconds between ticks where that is a whole number of frames (0.5 s at
     // 30 fps), else a round number of frames.
-    int step = std::max(1, static_cast<int>(nice_step(std::max(cells, 1), 7)));
+    int step = std::max(1, static_cast<int>(nice_step(std::max(frames, 1), 7)));
     if (axis.frame_time > 0) {
-        const double in_frames = nice_step(std::max(cells, 1) * axis.frame_time, 7) / axis.frame_time;
-        if (in_frames >= 1 && std::abs(in_frames - std::round(in_frames)) < 1e-6 * in_frames)
-            step = static_cast<int>(std::round(in_frames));
+        const double seconds_step = nice_step(std::max(frames, 1) * axis.frame_time, 7) / axis.frame_time;
+        if (seconds_step >= 1 && std::abs(seconds_step - std::round(seconds_step)) < 1e-6 * seconds_step)
+            step = static_cast<int>(std::round(seconds_step));
     }
-    const int first = axis.first_frame, last = axis.first_frame + cells - 1;
+    const int first = axis.first_frame, last = axis.first_frame + frames - 1;
     for (int f = (first + step - 1) / step * step; f <= last; f += step) {
         std::array<char, 32> seconds{};
         std::snprintf(seconds.data(), seconds.size(), "%.3g s", f * axis.frame_time);
