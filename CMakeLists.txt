@@ -6,6 +6,7 @@ option(MOTION_BUILD_EXAMPLES "Build the example programs (the demo data generato
 option(MOTION_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(MOTION_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(MOTION_PYTHON "Build the Python module motiongraph (pybind11) and its tests" OFF)
+option(MOTION_MPI "Run graphbuild build and distances under mpirun or srun (OpenMPI; docs/cluster.md)" OFF)
 option(MOTION_NATIVE "Optimize for this machine's processor (-march=native); OFF for portable binaries" ON)
 
 set(CMAKE_CXX_STANDARD 20)

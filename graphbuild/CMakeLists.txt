@@ -6,11 +6,16 @@ pkg_check_modules(cairo REQUIRED IMPORTED_TARGET GLOBAL cairo>=1.16)
 add_library(graphbuild_core STATIC
   heatmap.cpp
   inputs.cpp
+  job.cpp
   motion_output.cpp
   progress.cpp
   tables.cpp
 )
 target_include_directories(graphbuild_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(MOTION_MPI)
+  target_link_libraries(graphbuild_core PRIVATE motion::mpi)
+  target_compile_definitions(graphbuild_core PRIVATE MOTION_MPI)
+endif()
 target_link_libraries(graphbuild_core PUBLIC motion::motion CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json PkgConfig::cairo
                       motion_warnings)
 

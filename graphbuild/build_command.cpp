@@ -9,6 +9,7 @@
 #include <motion/graph_builder.hpp>
 #include <motion/graph_io.hpp>
 #include <motion/input_error.hpp>
+#include <motion/process_group.hpp>
 #include <motion/scoring.hpp>
 #include <motion/settings_error.hpp>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include "commands.hpp"
 #include "heatmap.hpp"
 #include "inputs.hpp"
+#include "job.hpp"
 #include "options.hpp"
 #include "progress.hpp"
 
@@ -182,25 +184,34 @@ void add_build_command(CLI::App& app) {
             throw motion::settings_error(option, e.message());
         }
 
-        const auto files = clip_files(opts->inputs);
-        std::vector<std::filesystem::path> inputs(files.begin(), files.end());
-        inputs.emplace_back(opts->metric);
-        motion::refuse_clobbering(inputs, {opts->out, opts->dot});
-        if (!opts->heatmaps.empty()) motion::refuse_clobbering(inputs, {opts->heatmaps});
-        const motion::metric metric = metric_from_option(opts->metric);
-        const std::vector<motion::clip> clips = load_clips(files);
-        progress_reporter progress("scoring", opts->quiet);
-        motion::graph_build_result built;
+        // Under mpirun every rank reads the clips and scores its share; rank 0 writes.
+        motion::process_group& group = job_group();
+        const bool quiet = opts->quiet || group.rank() != 0;
+        motion::metric metric;
+        std::vector<motion::clip> clips;
+        motion::run_checked(group, [&] {
+            const auto files = clip_files(opts->inputs);
+            std::vector<std::filesystem::path> inputs(files.begin(), files.end());
+            inputs.emplace_back(opts->metric);
+            motion::refuse_clobbering(inputs, {opts->out, opts->dot});
+            if (!opts->heatmaps.empty()) motion::refuse_clobbering(inputs, {opts->heatmaps});
+            metric = metric_from_option(opts->metric);
+            clips = load_clips(files);
+        });
+        progress_reporter progress(group.size() > 1 ? "scoring rank 0's share" : "scoring", quiet);
+        std::optional<motion::graph_build_result> shared_build;
         try {
-            built = motion::build_motion_graph(
-                clips, metric, settings,
+            shared_build = motion::build_motion_graph(
+                clips, metric, settings, group,
                 [&](std::uint64_t done, std::uint64_t total) { progress.update(done, total); });
         } catch (const motion::build_error& e) {
             progress.finish();
-            if (!opts->quiet) print_summary(e.report());
+            if (!quiet) print_summary(e.report());
             throw;
         }
         progress.finish();
+        if (!shared_build) return;  // another rank: rank 0 has its share
+        const motion::graph_build_result& built = *shared_build;
         const motion::graph_file file{built.graph, settings, built.report};
 
         motion::output_files outputs;

@@ -6,11 +6,13 @@
 #include <motion/clip_distance.hpp>
 #include <motion/files.hpp>
 #include <motion/period.hpp>
+#include <motion/process_group.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "heatmap.hpp"
 #include "inputs.hpp"
+#include "job.hpp"
 #include "motion_output.hpp"
 #include "options.hpp"
 #include "tables.hpp"
@@ -155,18 +157,25 @@ void add_distances_command(CLI::App& app) {
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(0, 4096));
     cmd->callback([opts] {
-        const auto files = clip_files(opts->files);
-        std::vector<std::filesystem::path> inputs(files.begin(), files.end());
-        inputs.emplace_back(opts->metric);
-        motion::refuse_clobbering(inputs, {opts->csv, opts->png, opts->svg});
-        const motion::metric m = metric_from_option(opts->metric);
+        // Under mpirun every rank reads the clips and compares its share of the pairs; rank 0 writes.
+        motion::process_group& group = job_group();
         std::vector<motion::frame_features> features;
         std::vector<std::string> names;
-        for (const auto& c : load_clips(files)) {
-            features.push_back(motion::make_features(c, m));
-            names.push_back(c.name);
-        }
-        const Eigen::MatrixXd table = motion::clip_distance_table(features, opts->threads);
+        motion::run_checked(group, [&] {
+            const auto files = clip_files(opts->files);
+            std::vector<std::filesystem::path> inputs(files.begin(), files.end());
+            inputs.emplace_back(opts->metric);
+            motion::refuse_clobbering(inputs, {opts->csv, opts->png, opts->svg});
+            const motion::metric m = metric_from_option(opts->metric);
+            for (const auto& c : load_clips(files)) {
+                features.push_back(motion::make_features(c, m));
+                names.push_back(c.name);
+            }
+        });
+        const std::optional<Eigen::MatrixXd> shared_table =
+            motion::clip_distance_table(features, group, opts->threads);
+        if (!shared_table) return;  // another rank: rank 0 has its share
+        const Eigen::MatrixXd& table = *shared_table;
         heatmap_figure figure;
         figure.title = "clip distances";
         figure.rows = {"clip", 0, 0, names};

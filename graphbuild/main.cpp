@@ -1,16 +1,20 @@
 // graphbuild: motion graphs from BVH clips with a perceptual metric. See docs/cli.md.
 //
-// Exit status: 0 done; 1 bad input (a file, a config, clips that make no graph); 2 bad usage (an
-// option out of range, a missing argument); 3 a bug (an error no input should reach).
+// Exit status: 0 done; 1 bad input (a file, a config, clips that make no graph) or out of memory;
+// 2 bad usage (an option out of range, a missing argument); 3 a bug (an error no input should
+// reach).
 
 #include <iostream>
 #include <motion/files.hpp>
 #include <motion/graph_builder.hpp>
 #include <motion/input_error.hpp>
 #include <motion/limits.hpp>
+#include <motion/process_group.hpp>
 #include <motion/settings_error.hpp>
+#include <new>
 
 #include "commands.hpp"
+#include "job.hpp"
 
 #ifndef MOTIONGRAPH_VERSION
 #define MOTIONGRAPH_VERSION "unknown"
@@ -56,17 +60,30 @@ int main(int argc, char** argv) {
                   << "\n(graphbuild --help, or graphbuild COMMAND --help)\n";
         return 2;
     } catch (const motion::settings_error& e) {
-        std::cerr << "graphbuild: error: " << e.what() << "\n";
-        return 2;
+        std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << e.what() << "\n";
+        return graphbuild::leave_job(2);
     } catch (const motion::input_error& e) {
-        std::cerr << "graphbuild: error: " << e.what() << "\n";
-        return 1;
+        std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << e.what() << "\n";
+        return graphbuild::leave_job(1);
     } catch (const motion::build_error& e) {
-        std::cerr << "graphbuild: error: " << e.what() << "\n";
-        return 1;
+        std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << e.what() << "\n";
+        return graphbuild::leave_job(1);
+    } catch (const motion::group_error& e) {
+        // Every rank of an MPI job holds the same error: rank 0 tells it and ends the job, so that
+        // a rank whose MPI is stuck too (out of memory) cannot hold it up.
+        const int status = e.kind() == motion::failure_kind::settings ? 2
+                           : e.kind() == motion::failure_kind::other  ? 3
+                                                                      : 1;
+        if (graphbuild::job_rank() != 0) return status;
+        std::cerr << "graphbuild: error: " << e.what() << "\n" << std::flush;
+        return graphbuild::leave_job(status);
+    } catch (const std::bad_alloc&) {
+        std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << "out of memory\n";
+        return graphbuild::leave_job(1);
     } catch (const std::exception& e) {
-        std::cerr << "graphbuild: internal error (a bug; please report it): " << e.what() << "\n";
-        return 3;
+        std::cerr << "graphbuild: internal error (a bug; please report it): " << graphbuild::rank_prefix()
+                  << e.what() << "\n";
+        return graphbuild::leave_job(3);
     }
     return 0;
 }

@@ -23,6 +23,7 @@ add_library(motion
   src/parallel.cpp
   src/path_search.cpp
   src/perceptual.cpp
+  src/process_group.cpp
   src/quality.cpp
   src/period.cpp
   src/resample.cpp
@@ -33,6 +34,7 @@ add_library(motion
   src/transitions.cpp
   src/viewer_page.cpp
   src/walk_log.cpp
+  src/work_share.cpp
 )
 add_library(motion::motion ALIAS motion)
 # The web pages' files (the experiment, the viewer), compiled in (cmake/embed_files.cmake).
@@ -66,6 +68,19 @@ set_target_properties(motion PROPERTIES EXPORT_NAME motion POSITION_INDEPENDENT_
 install(TARGETS motion EXPORT motionTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+if(MOTION_MPI)
+  # MPI's world as a process_group (<motion/mpi_group.hpp>): a target of its own, so that the
+  # library and whoever links it alone need no MPI.
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(motion_mpi mpi/mpi_group.cpp)
+  add_library(motion::mpi ALIAS motion_mpi)
+  target_link_libraries(motion_mpi PUBLIC motion MPI::MPI_CXX PRIVATE $<BUILD_INTERFACE:motion_warnings>)
+  set_target_properties(motion_mpi PROPERTIES EXPORT_NAME mpi POSITION_INDEPENDENT_CODE ON)
+  install(TARGETS motion_mpi EXPORT motionTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 install(DIRECTORY include/motion DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT motionTargets NAMESPACE motion:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motion)
 

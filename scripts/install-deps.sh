@@ -3,7 +3,7 @@
 # experiment page's browser test), the Khronos glTF validator and three.js (the glTF checks).
 set -euo pipefail
 packages=(cmake g++ make pkg-config libeigen3-dev libboost-graph-dev nlohmann-json3-dev catch2 libcli11-dev
-          libtinygltf-dev libcairo2-dev fonts-dejavu-core
+          libtinygltf-dev libcairo2-dev fonts-dejavu-core libopenmpi-dev openmpi-bin
           python3 python3-dev python3-jsonschema python3-numpy python3-pytest pybind11-dev libjs-three chromium nodejs)
 as_root=()
 [ "$(id -u)" -eq 0 ] || as_root=(sudo)

@@ -89,6 +89,17 @@ if(MOTION_FUZZ)
   endforeach()
 endif()
 
+if(MOTION_MPI)
+  # build and distances under real mpirun: the same bytes for 1, 2, 3 ranks; failing ranks.
+  foreach(case build distances faults)
+    add_test(NAME mpi.${case}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_cases.py ${case} $<TARGET_FILE:graphbuild>
+              ${MPIEXEC_EXECUTABLE} ${MOTION_DATA_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_work)
+    # Each case runs up to 3 ranks on the 2 cores: alone, so that the others do not slow it down.
+    set_tests_properties(mpi.${case} PROPERTIES RUN_SERIAL ON TIMEOUT 900)
+  endforeach()
+endif()
+
 # Benchmarks: built with the tests, run by hand (figures in docs/performance.md), never by ctest.
 add_executable(bench_scoring bench/bench_scoring.cpp)
 target_link_libraries(bench_scoring PRIVATE motion::motion motion_warnings)

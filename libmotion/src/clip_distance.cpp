@@ -1,10 +1,37 @@
 #include <motion/clip_distance.hpp>
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>
+#include <motion/process_group.hpp>
 #include <motion/scoring.hpp>
+#include <motion/work_share.hpp>
 #include <stdexcept>
+#include <utility>
+
+#include "byte_stream.hpp"
+#include "same_inputs.hpp"
 
 namespace motion {
+namespace {
+
+void save_period(byte_writer& out, const gait_period& p) {
+    out.value(p.start_frame);
+    out.value(p.period_frames);
+    out.value(p.period_seconds);
+    out.value(p.clarity);
+    out.values(std::span<const double>(p.shift_scores));
+}
+
+gait_period load_period(byte_reader& in) {
+    gait_period p;
+    p.start_frame = in.value<int>();
+    p.period_frames = in.value<int>();
+    p.period_seconds = in.value<double>();
+    p.clarity = in.value<double>();
+    p.shift_scores = in.values<double>();
+    return p;
+}
+
+}  // namespace
 
 std::vector<gait_period> find_periods(std::span<const frame_features> clips, int threads) {
     std::vector<gait_period> periods(clips.size());
@@ -56,26 +83,89 @@ clip_comparison compare_clips(const frame_features& a, const frame_features& b, 
     return compare_periods(a, find_period(a), b, find_period(b), slope_limit);
 }
 
-Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads, int slope_limit,
-                                    std::span<const gait_period> given_periods) {
+std::optional<Eigen::MatrixXd> clip_distance_table(const std::vector<frame_features>& clips,
+                                                   process_group& group, int threads, int slope_limit,
+                                                   std::span<const gait_period> given_periods) {
     const auto n = static_cast<int>(clips.size());
-    for (const auto& c : clips) check_comparable(clips.front(), c);
-    if (!given_periods.empty() && given_periods.size() != clips.size())
-        throw input_error("distances", std::to_string(given_periods.size()) + " periods for " +
-                                           std::to_string(n) + " clips");
-    const std::vector<gait_period> periods =
-        given_periods.empty() ? find_periods(clips, threads)
-                              : std::vector<gait_period>(given_periods.begin(), given_periods.end());
+    run_checked(group, [&] {
+        for (const auto& c : clips) check_comparable(clips.front(), c);
+        if (!given_periods.empty() && given_periods.size() != clips.size())
+            throw input_error("distances", std::to_string(given_periods.size()) + " periods for " +
+                                               std::to_string(n) + " clips");
+    });
+    byte_writer given;
+    given.value(slope_limit);
+    for (const auto& p : given_periods) save_period(given, p);
+    require_same_inputs(group, clips, std::move(given).bytes());
+    std::vector<gait_period> periods(given_periods.begin(), given_periods.end());
+    if (periods.empty()) {
+        // Each rank finds the periods of its share of the clips (the work grows with a clip's
+        // frames) and rank 0 hands every rank all of them.
+        const work_range mine = deal_by_cost(
+            clips.size(), [&](std::size_t k) { return static_cast<std::uint64_t>(clips[k].frames); },
+            group.size())[group.rank()];
+        const std::string period_bytes = gather_checked(
+            group,
+            [&] {
+                const auto found = find_periods(std::span(clips).subspan(mine.begin, mine.size()), threads);
+                byte_writer out;
+                for (const auto& p : found) save_period(out, p);
+                return std::move(out).bytes();
+            },
+            [](std::vector<std::string>& parts) {
+                std::string joined;
+                for (auto& part : parts) joined += std::exchange(part, {});
+                return joined;
+            });
+        byte_reader all(period_bytes);
+        for (int k = 0; k < n; ++k) periods.push_back(load_period(all));
+    }
     std::vector<std::pair<int, int>> pairs;
     for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b) pairs.emplace_back(a, b);
+    // A comparison scores a period by a period and finds a curve for each start in B's.
+    const work_range mine = deal_by_cost(
+        pairs.size(),
+        [&](std::size_t k) {
+            const auto rows = static_cast<std::uint64_t>(periods[pairs[k].first].period_frames);
+            const auto cols = static_cast<std::uint64_t>(periods[pairs[k].second].period_frames);
+            return rows * cols * cols;
+        },
+        group.size())[group.rank()];
     Eigen::MatrixXd table = Eigen::MatrixXd::Zero(n, n);
-    parallel_for(pairs.size(), threads, [&](std::size_t k) {
-        const auto [a, b] = pairs[k];
-        table(a, b) = table(b, a) =
-            compare_periods(clips[a], periods[a], clips[b], periods[b], slope_limit).distance;
-    });
+    gather_checked(
+        group,
+        [&] {
+            std::vector<double> found(mine.size());
+            parallel_for(mine.size(), threads, [&](std::size_t k) {
+                const auto [a, b] = pairs[mine.begin + k];
+                found[k] = compare_periods(clips[a], periods[a], clips[b], periods[b], slope_limit).distance;
+            });
+            byte_writer out;
+            out.values(std::span<const double>(found));
+            return std::move(out).bytes();
+        },
+        [&](std::vector<std::string>& parts) {
+            std::size_t k = 0;  // the parts hold the pairs' distances in order, rank after rank
+            for (const auto& part : parts) {
+                byte_reader in(part);
+                for (const double d : in.values<double>()) {
+                    if (k >= pairs.size())
+                        throw std::runtime_error("the ranks sent more distances than pairs");
+                    const auto [a, b] = pairs[k++];
+                    table(a, b) = table(b, a) = d;
+                }
+            }
+            if (k != pairs.size()) throw std::runtime_error("the ranks sent fewer distances than pairs");
+            return std::string();
+        });
+    if (group.rank() != 0) return std::nullopt;
     return table;
+}
+
+Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads, int slope_limit,
+                                    std::span<const gait_period> given_periods) {
+    return *clip_distance_table(clips, single_process(), threads, slope_limit, given_periods);
 }
 
 }  // namespace motion

@@ -7,11 +7,14 @@
 #include <motion/graph_builder.hpp>
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>
+#include <motion/process_group.hpp>
 #include <motion/scoring.hpp>
 #include <motion/settings_error.hpp>
 #include <set>
 #include <sstream>
 #include <tuple>
+
+#include "same_inputs.hpp"
 
 namespace motion {
 namespace {
@@ -463,6 +466,18 @@ bool extend_coverage(transition_selection& selection, const std::vector<graph_cl
     return took;
 }
 
+/// The settings that shape the graph (all but the threads), as text to compare between ranks.
+std::string settings_text(const graph_build_settings& s) {
+    std::ostringstream text;
+    text.precision(17);
+    text << static_cast<int>(s.rule) << ' ' << s.relative_threshold << ' ' << s.percentile << ' '
+         << s.threshold << ' ' << s.radius << ' ' << s.blend_seconds << ' ' << s.slope_limit << ' '
+         << s.cap_per_pair.value_or(-1) << ' ' << s.node_spacing_seconds << ' ' << s.bridges << ' '
+         << s.bridge_blend_seconds << ' ' << s.bridge_limit << ' ' << s.bridges_per_island << ' '
+         << s.island_seconds.value_or(-1) << ' ' << s.min_coverage;
+    return text.str();
+}
+
 std::string percent(double value) {
     std::ostringstream text;
     text.precision(3);
@@ -533,13 +548,17 @@ graph_transition describe_transition(const frame_features& a, const frame_featur
     return t;
 }
 
-graph_build_result build_motion_graph(std::span<const frame_features> features,
-                                      const graph_build_settings& settings,
-                                      const progress_callback& progress) {
-    settings.validate();
+std::optional<graph_build_result> build_motion_graph(std::span<const frame_features> features,
+                                                     const graph_build_settings& settings,
+                                                     process_group& group,
+                                                     const progress_callback& progress) {
     const auto start = std::chrono::steady_clock::now();
-    if (features.empty()) throw input_error("clips", "no clips to build a graph from");
-    for (const auto& f : features) check_comparable(features.front(), f);
+    run_checked(group, [&] {
+        settings.validate();
+        if (features.empty()) throw input_error("clips", "no clips to build a graph from");
+        for (const auto& f : features) check_comparable(features.front(), f);
+    });
+    require_same_inputs(group, features, settings_text(settings));
     const double rate = 1.0 / features.front().frame_time;
     const int half = half_window(settings.blend_seconds, rate);
     const int bridge_half = half_window(settings.bridge_blend_seconds, rate);
@@ -556,7 +575,10 @@ graph_build_result build_motion_graph(std::span<const frame_features> features,
                                              .spare_blend_half = bridge_half,
                                              .spare_end_frames = std::max(spacing_frames, 1),
                                              .threads = settings.threads};
-    transition_search_result search = find_transition_candidates(features, search_options, progress);
+    std::optional<transition_search_result> found =
+        find_transition_candidates(features, search_options, group, progress);
+    if (!found) return std::nullopt;  // another rank than 0: its share is with rank 0
+    transition_search_result& search = *found;
 
     graph_build_result result;
     auto& report = result.report;
@@ -638,34 +660,51 @@ graph_build_result build_motion_graph(std::span<const frame_features> features,
     return result;
 }
 
+graph_build_result build_motion_graph(std::span<const frame_features> features,
+                                      const graph_build_settings& settings,
+                                      const progress_callback& progress) {
+    return *build_motion_graph(features, settings, single_process(), progress);
+}
+
+std::optional<graph_build_result> build_motion_graph(std::span<const clip> clips, const metric& m,
+                                                     const graph_build_settings& settings,
+                                                     process_group& group,
+                                                     const progress_callback& progress) {
+    std::vector<frame_features> features(clips.size());
+    run_checked(group, [&] {
+        settings.validate();
+        for (const auto& c : clips)
+            if (c.skeleton.size() != clips.front().skeleton.size() ||
+                !std::equal(
+                    c.skeleton.points.begin(), c.skeleton.points.end(), clips.front().skeleton.points.begin(),
+                    [](const auto& x, const auto& y) { return x.name == y.name && x.parent == y.parent; }))
+                throw input_error(
+                    c.source.empty() ? c.name : c.source,
+                    "its skeleton differs from " +
+                        (clips.front().source.empty() ? clips.front().name : clips.front().source) +
+                        "'s; a motion graph needs clips of one skeleton");
+        // Every clip's error is kept, so the one reported is the first clip's whatever the threads.
+        std::vector<std::exception_ptr> failures(clips.size());
+        parallel_for(clips.size(), settings.threads, [&](std::size_t n) {
+            try {
+                features[n] = make_features(clips[n], m);
+            } catch (...) {
+                failures[n] = std::current_exception();
+            }
+        });
+        for (const auto& failure : failures)
+            if (failure) std::rethrow_exception(failure);
+    });
+    std::optional<graph_build_result> result = build_motion_graph(features, settings, group, progress);
+    if (result)
+        for (std::size_t c = 0; c < clips.size(); ++c) result->graph.clips[c].source = clips[c].source;
+    return result;
+}
+
 graph_build_result build_motion_graph(std::span<const clip> clips, const metric& m,
                                       const graph_build_settings& settings,
                                       const progress_callback& progress) {
-    settings.validate();
-    for (const auto& c : clips)
-        if (c.skeleton.size() != clips.front().skeleton.size() ||
-            !std::equal(
-                c.skeleton.points.begin(), c.skeleton.points.end(), clips.front().skeleton.points.begin(),
-                [](const auto& x, const auto& y) { return x.name == y.name && x.parent == y.parent; }))
-            throw input_error(c.source.empty() ? c.name : c.source,
-                              "its skeleton differs from " +
-                                  (clips.front().source.empty() ? clips.front().name : clips.front().source) +
-                                  "'s; a motion graph needs clips of one skeleton");
-    std::vector<frame_features> features(clips.size());
-    // Every clip's error is kept, so the one reported is the first clip's whatever the threads.
-    std::vector<std::exception_ptr> failures(clips.size());
-    parallel_for(clips.size(), settings.threads, [&](std::size_t n) {
-        try {
-            features[n] = make_features(clips[n], m);
-        } catch (...) {
-            failures[n] = std::current_exception();
-        }
-    });
-    for (const auto& failure : failures)
-        if (failure) std::rethrow_exception(failure);
-    graph_build_result result = build_motion_graph(features, settings, progress);
-    for (std::size_t c = 0; c < clips.size(); ++c) result.graph.clips[c].source = clips[c].source;
-    return result;
+    return *build_motion_graph(clips, m, settings, single_process(), progress);
 }
 
 }  // namespace motion

@@ -5,6 +5,7 @@
 #include <motion/parallel.hpp>
 #include <motion/resample.hpp>
 #include <motion/scoring.hpp>
+#include <motion/tile_layout.hpp>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -669,42 +670,71 @@ void check_comparable(const frame_features& a, const frame_features& b) {
         throw input_error(b.name, "its features were built for another metric than " + a.name + "'s");
 }
 
+tile_layout::tile_layout(std::vector<pair_extent> pairs, const scoring_options& options)
+    : pairs_(std::move(pairs)),
+      first_tile_{0},
+      size_(options.tile_size > 0 ? options.tile_size : fitting_tile_size(std::max(0, options.halo))),
+      halo_(std::max(0, options.halo)) {
+    // A pair's first number is kept, not every tile: a large library has millions.
+    for (const auto& pair : pairs_) {
+        const auto rows = static_cast<std::size_t>((pair.rows + size_ - 1) / size_);
+        const auto cols = static_cast<std::size_t>((pair.cols + size_ - 1) / size_);
+        first_tile_.push_back(first_tile_.back() + (pair.self ? rows * (rows + 1) / 2 : rows * cols));
+    }
+}
+
+tile_layout::tile_layout(std::span<const clip_pair> pairs, const scoring_options& options)
+    : tile_layout(
+          [&] {
+              std::vector<pair_extent> extents;
+              for (const auto& p : pairs)
+                  extents.push_back({p.a->frames, p.b->frames, options.mirror && p.a == p.b});
+              return extents;
+          }(),
+          options) {}
+
+tile_place tile_layout::place(std::size_t tile) const {
+    const auto after = std::upper_bound(first_tile_.begin(), first_tile_.end(), tile);
+    const auto pair = static_cast<std::size_t>(after - first_tile_.begin()) - 1;
+    const pair_extent& extent = pairs_[pair];
+    const int rows = (extent.rows + size_ - 1) / size_, cols = (extent.cols + size_ - 1) / size_;
+    auto within = static_cast<std::int64_t>(tile - first_tile_[pair]);
+    int row = 0, col = 0;
+    if (!extent.self) {
+        row = static_cast<int>(within / cols);
+        col = static_cast<int>(within % cols);
+    } else {
+        while (within >= rows - row) {  // row r holds rows - r tiles
+            within -= rows - row;
+            ++row;
+        }
+        col = row + static_cast<int>(within);
+    }
+    return {pair, row * size_, std::min(extent.rows, (row + 1) * size_), col * size_,
+            std::min(extent.cols, (col + 1) * size_)};
+}
+
+std::uint64_t tile_layout::cost(std::size_t tile) const {
+    const tile_place t = place(tile);
+    const pair_extent& extent = pairs_[t.pair];
+    const auto span = [&](int begin, int end, int frames) {
+        return static_cast<std::uint64_t>(std::min(frames, end + halo_) - std::max(0, begin - halo_));
+    };
+    return span(t.row_begin, t.row_end, extent.rows) * span(t.col_begin, t.col_end, extent.cols);
+}
+
+std::uint64_t tile_layout::visited(std::size_t tile) const {
+    const tile_place t = place(tile);
+    const bool mirrored = !pairs_[t.pair].self || t.row_begin != t.col_begin;
+    return static_cast<std::uint64_t>(t.row_end - t.row_begin) * (t.col_end - t.col_begin) *
+           (mirrored ? 2 : 1);
+}
+
 void score_tiles(std::span<const clip_pair> pairs, const scoring_options& options,
                  const pair_tile_visitor& visit) {
     for (const auto& pair : pairs) check_comparable(*pair.a, *pair.b);
-    const int halo = std::max(0, options.halo);
-    const int size = options.tile_size > 0 ? options.tile_size : fitting_tile_size(halo);
-    // Every pair's tiles numbered in one sequence, pair by pair, so that short clips keep every
-    // worker busy; a pair's first number is kept, not every tile (a large library has millions).
-    const auto tile_grid = [&](const clip_pair& pair) {
-        return std::pair{(pair.a->frames + size - 1) / size, (pair.b->frames + size - 1) / size};
-    };
-    // A clip with itself, mirrored: the tiles on and above the diagonal stand for the rest.
-    const auto upper_only = [&](const clip_pair& pair) { return options.mirror && pair.a == pair.b; };
-    std::vector<std::size_t> first_tile{0};
-    for (const auto& pair : pairs) {
-        const auto [rows, cols] = tile_grid(pair);
-        const auto count = upper_only(pair) ? static_cast<std::size_t>(rows) * (rows + 1) / 2
-                                            : static_cast<std::size_t>(rows) * cols;
-        first_tile.push_back(first_tile.back() + count);
-    }
-    struct tile_job {
-        std::size_t pair;
-        int row, col;
-    };
-    const auto job_of = [&](std::size_t t) {
-        const auto after = std::upper_bound(first_tile.begin(), first_tile.end(), t);
-        tile_job job{static_cast<std::size_t>(after - first_tile.begin()) - 1, 0, 0};
-        const auto [rows, cols] = tile_grid(pairs[job.pair]);
-        auto within = static_cast<int>(t - first_tile[job.pair]);
-        if (!upper_only(pairs[job.pair])) return tile_job{job.pair, within / cols, within % cols};
-        while (within >= rows - job.row) {  // row r holds rows - r tiles
-            within -= rows - job.row;
-            ++job.row;
-        }
-        job.col = job.row + within;
-        return job;
-    };
+    const tile_layout layout(pairs, options);
+    const int halo = layout.halo();
     std::mutex visiting;
     // A kernel (for the pair of its last tile) and score buffers per worker, each on cache lines
     // of its own.
@@ -713,17 +743,18 @@ void score_tiles(std::span<const clip_pair> pairs, const scoring_options& option
         std::size_t pair = 0;
         std::vector<float> scores, mirrored;
     };
-    const std::size_t tiles = first_tile.back();
+    const std::size_t first = std::min(options.first_tile, layout.count());
+    const std::size_t tiles = std::max(first, std::min(options.last_tile, layout.count())) - first;
     std::vector<workspace> spaces(static_cast<std::size_t>(worker_count(tiles, options.threads)));
     parallel_for_workers(tiles, options.threads, [&](int worker, std::size_t t) {
-        const tile_job job = job_of(t);
+        const tile_place job = layout.place(first + t);
         const frame_features& a = *pairs[job.pair].a;
         const frame_features& b = *pairs[job.pair].b;
         score_tile tile;
-        tile.core_row_begin = job.row * size;
-        tile.core_row_end = std::min(a.frames, tile.core_row_begin + size);
-        tile.core_col_begin = job.col * size;
-        tile.core_col_end = std::min(b.frames, tile.core_col_begin + size);
+        tile.core_row_begin = job.row_begin;
+        tile.core_row_end = job.row_end;
+        tile.core_col_begin = job.col_begin;
+        tile.core_col_end = job.col_end;
         tile.row_begin = std::max(0, tile.core_row_begin - halo);
         tile.row_end = std::min(a.frames, tile.core_row_end + halo);
         tile.col_begin = std::max(0, tile.core_col_begin - halo);
@@ -731,7 +762,7 @@ void score_tiles(std::span<const clip_pair> pairs, const scoring_options& option
         workspace& space = spaces[static_cast<std::size_t>(worker)];
         if (!space.kernel || space.pair != job.pair) space.kernel.emplace(a, b), space.pair = job.pair;
         space.kernel->run(tile.row_begin, tile.row_end, tile.col_begin, tile.col_end, space.scores);
-        const bool on_diagonal = options.mirror && &a == &b && job.row == job.col;
+        const bool on_diagonal = options.mirror && &a == &b && job.row_begin == job.col_begin;
         if (on_diagonal) mirror_upper_triangle(space.scores, tile.rows());
         tile.scores = space.scores;
         const bool also_mirrored = options.mirror && !on_diagonal;

@@ -5,9 +5,14 @@
 #include <memory>
 #include <motion/input_error.hpp>
 #include <motion/minima.hpp>
+#include <motion/process_group.hpp>
 #include <motion/scoring.hpp>
+#include <motion/tile_layout.hpp>
 #include <motion/transitions.hpp>
+#include <motion/work_share.hpp>
 #include <mutex>
+
+#include "byte_stream.hpp"
 
 namespace motion {
 namespace {
@@ -23,6 +28,17 @@ class score_histogram {
     void add(float score) { ++counts_[bin(score)]; }
     void merge(const score_histogram& other) {
         for (int b = 0; b < bins; ++b) counts_[b] += other.counts_[b];
+    }
+    /// The bins that hold scores, for another rank's merge().
+    void save(byte_writer& out) const {
+        std::vector<std::uint64_t> used;  // bin, count, bin, count, ...
+        for (int b = 0; b < bins; ++b)
+            if (counts_[b] > 0) used.insert(used.end(), {static_cast<std::uint64_t>(b), counts_[b]});
+        out.values(std::span<const std::uint64_t>(used));
+    }
+    void merge(byte_reader& in) {
+        const auto used = in.values<std::uint64_t>();
+        for (std::size_t k = 0; k + 1 < used.size(); k += 2) counts_.at(used[k]) += used[k + 1];
     }
     /// The upper edge of the bin in which `percent` of all counted scores is reached.
     double percentile(double percent) const {
@@ -92,6 +108,11 @@ class best_list {
         keep_best(list_, budget_);
         return std::move(list_);
     }
+    void save(byte_writer& out) {
+        keep_best(list_, budget_);
+        out.values(std::span<const transition_candidate>(list_));
+    }
+    void merge(byte_reader& in) { add(in.values<transition_candidate>()); }
 
   private:
     std::size_t budget_;
@@ -194,6 +215,29 @@ class pair_direction {
         if (context.progress) context.progress(context.done, context.total);
     }
 
+    /// What the tiles added so far found, for another rank's merge().
+    void save(byte_writer& out) {
+        out.values(std::span<const transition_candidate>(found_.candidates));
+        for (auto* list : {&best_spares_, &first_spares_, &last_spares_}) list->save(out);
+        out.value(found_.minima);
+        out.values(std::span<const float>(found_.band_minimum));
+        if (self_histogram_) self_histogram_->save(out);
+    }
+
+    /// Adds what another rank's tiles of this direction found (its save()).
+    void merge(byte_reader& in) {
+        const auto candidates = in.values<transition_candidate>();
+        found_.candidates.insert(found_.candidates.end(), candidates.begin(), candidates.end());
+        for (auto* list : {&best_spares_, &first_spares_, &last_spares_}) list->merge(in);
+        found_.minima += in.value<std::uint64_t>();
+        const auto band = in.values<float>();
+        if (band.size() != found_.band_minimum.size())
+            throw std::runtime_error("a rank's band minima differ in length");
+        for (std::size_t i = 0; i < band.size(); ++i)
+            found_.band_minimum[i] = std::min(found_.band_minimum[i], band[i]);
+        if (self_histogram_) self_histogram_->merge(in);
+    }
+
     /// What the direction found, once every tile is in.
     pair_search finish() {
         if (self_histogram_) found_.median_score = self_histogram_->percentile(50);
@@ -223,30 +267,93 @@ class pair_direction {
     std::unique_ptr<score_histogram> self_histogram_;  ///< a clip with itself only: 40 KiB
 };
 
-/// Scores each clip pair (a, b) of `pairs` once and searches both directions, a to b and b to a,
-/// with the pair's threshold (the rules' thresholds are symmetric): the scores of b to a are a to
-/// b's transposed. All pairs' tiles share the workers. Returns per pair a to b's search, then
-/// b to a's unless a is b.
-std::vector<std::vector<pair_search>> search_pairs(
-    std::span<const frame_features> clips, const std::vector<std::pair<int, int>>& pairs,
-    const std::function<std::optional<double>(int, int)>& threshold, pair_search_context& context,
-    std::mutex& merging) {
-    std::vector<std::vector<pair_direction>> directions(pairs.size());
+/// The clip pairs a search scores together, as score_tiles gets them, and their tiles.
+struct pair_batch {
+    std::vector<std::pair<int, int>> pairs;
     std::vector<clip_pair> scored;
+    scoring_options scoring;
+    tile_layout layout;
+
+    pair_batch(std::span<const frame_features> clips, std::vector<std::pair<int, int>> list,
+               const transition_search_options& options)
+        : pairs(std::move(list)),
+          scored([&] {
+              std::vector<clip_pair> out;
+              for (const auto& [ca, cb] : pairs) out.push_back({&clips[ca], &clips[cb]});
+              return out;
+          }()),
+          scoring{
+              .threads = options.threads, .halo = options.radius, .concurrent_visits = true, .mirror = true},
+          layout(scored, scoring) {}
+
+    /// The tiles of rank `rank` of `ranks`, dealt by their cost.
+    work_range share(int rank, int ranks) const {
+        return deal_by_cost(
+            layout.count(), [&](std::size_t t) { return layout.cost(t); }, ranks)[rank];
+    }
+};
+
+/// Scores each clip pair (a, b) of the batch once and searches both directions, a to b and b to a,
+/// with the pair's threshold (the rules' thresholds are symmetric): the scores of b to a are a to
+/// b's transposed. All pairs' tiles share the workers. Over a group, each rank scores its share of
+/// the tiles and rank 0 merges what the others found (every part of a direction's search merges
+/// exactly: lists sorted when finished, best lists under a total order, counts and minima). Returns,
+/// on rank 0, per pair a to b's search, then b to a's unless a is b; nothing on the other ranks.
+std::vector<std::vector<pair_search>> search_pairs(
+    std::span<const frame_features> clips, const pair_batch& batch,
+    const std::function<std::optional<double>(int, int)>& threshold, pair_search_context& context,
+    process_group& group) {
+    const auto& pairs = batch.pairs;
+    const work_range mine = batch.share(group.rank(), group.size());
+    // Rank 0 searches every pair; another rank only those its tiles touch.
+    const auto touched = [&](std::size_t p) {
+        return group.rank() == 0 ||
+               (batch.layout.first_tile(p) < mine.end && batch.layout.first_tile(p + 1) > mine.begin);
+    };
+    std::vector<std::vector<pair_direction>> directions(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p) {
+        if (!touched(p)) continue;
         const auto [ca, cb] = pairs[p];
         directions[p].reserve(2);
         directions[p].emplace_back(clips, ca, cb, threshold(ca, cb), context.options);
         if (ca != cb) directions[p].emplace_back(clips, cb, ca, threshold(ca, cb), context.options);
-        scored.push_back({&clips[ca], &clips[cb]});
     }
-    const scoring_options scoring{.threads = context.options.threads,
-                                  .halo = context.options.radius,
-                                  .concurrent_visits = true,
-                                  .mirror = true};
-    score_tiles(scored, scoring, [&](std::size_t p, const score_tile& tile) {
-        directions[p][tile.transposed && directions[p].size() == 2 ? 1 : 0].add(tile, context, merging);
-    });
+    std::mutex merging;
+    scoring_options scoring = batch.scoring;
+    scoring.first_tile = mine.begin;
+    scoring.last_tile = mine.end;
+    gather_checked(
+        group,
+        [&] {
+            score_tiles(batch.scored, scoring, [&](std::size_t p, const score_tile& tile) {
+                directions[p][tile.transposed && directions[p].size() == 2 ? 1 : 0].add(tile, context,
+                                                                                        merging);
+            });
+            if (group.rank() == 0) return std::string();
+            byte_writer out;
+            context.histogram.save(out);
+            context.histogram = {};  // sent: the next batch sends only its own scores
+            for (std::size_t p = 0; p < pairs.size(); ++p) {
+                if (directions[p].empty()) continue;
+                out.value(static_cast<std::uint64_t>(p));
+                for (auto& direction : directions[p]) direction.save(out);
+            }
+            return std::move(out).bytes();
+        },
+        [&](std::vector<std::string>& parts) {
+            for (std::size_t r = 1; r < parts.size(); ++r) {
+                byte_reader in(parts[r]);
+                context.histogram.merge(in);
+                while (!in.done()) {
+                    const auto p = in.value<std::uint64_t>();
+                    if (p >= pairs.size()) throw std::runtime_error("a rank's message names no pair");
+                    for (auto& direction : directions[p]) direction.merge(in);
+                }
+                parts[r] = {};
+            }
+            return std::string();
+        });
+    if (group.rank() != 0) return {};
     std::vector<std::vector<pair_search>> found(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p)
         for (auto& direction : directions[p]) found[p].push_back(direction.finish());
@@ -267,15 +374,13 @@ double median_of_finite(const std::vector<Value>& values) {
 
 }  // namespace
 
-transition_search_result find_transition_candidates(std::span<const frame_features> clips,
-                                                    const transition_search_options& options,
-                                                    const progress_callback& progress) {
+std::optional<transition_search_result> find_transition_candidates(std::span<const frame_features> clips,
+                                                                   const transition_search_options& options,
+                                                                   process_group& group,
+                                                                   const progress_callback& progress) {
     const int count = static_cast<int>(clips.size());
     transition_search_result result;
     pair_search_context context{options, progress, 0, 0, {}};
-    for (const auto& a : clips)
-        for (const auto& b : clips) context.total += static_cast<std::uint64_t>(a.frames) * b.frames;
-    std::mutex merging;
     std::vector<pair_search> pairs(static_cast<std::size_t>(count) * count);
     const auto pair_index = [&](int ca, int cb) { return static_cast<std::size_t>(ca) * count + cb; };
     const std::optional<double> absolute =
@@ -283,41 +388,60 @@ transition_search_result find_transition_candidates(std::span<const frame_featur
 
     // Each clip against itself first: the relative rule needs every clip's self score before it
     // can threshold a pair of two clips.
-    result.self_scores.resize(count);
-    std::vector<std::pair<int, int>> selves;
+    std::vector<std::pair<int, int>> selves, others;
     for (int c = 0; c < count; ++c) selves.emplace_back(c, c);
+    for (int ca = 0; ca < count; ++ca)
+        for (int cb = ca + 1; cb < count; ++cb) others.emplace_back(ca, cb);
+    const pair_batch self_batch(clips, std::move(selves), options);
+    const pair_batch other_batch(clips, std::move(others), options);
+    // Progress counts this rank's frame pairs, each direction of a mirrored tile once.
+    for (const auto* batch : {&self_batch, &other_batch}) {
+        const work_range mine = batch->share(group.rank(), group.size());
+        for (std::size_t t = mine.begin; t < mine.end; ++t) context.total += batch->layout.visited(t);
+    }
     auto self_searches = search_pairs(
-        clips, selves, [&](int, int) { return absolute; }, context, merging);
-    for (int c = 0; c < count; ++c) {
-        auto& self = pairs[pair_index(c, c)];
-        self = std::move(self_searches[c].front());
-        // A clip that repeats itself exactly (a hand-made loop) scores 0 one cycle apart; its
-        // scale is then a small part of how different its own frames are from each other.
-        const double band = median_of_finite(self.band_minimum);
-        result.self_scores[c] = std::isnan(band) ? band : std::max(band, loop_floor * self.median_score);
-        self.band_minimum = {};
-    }
-    std::vector<double> scale = result.self_scores;
-    if (options.rule == threshold_rule::relative) {
-        const double typical = median_of_finite(result.self_scores);
-        if (std::isnan(typical))
-            throw input_error(clips.empty() ? std::string("clips") : clips.front().name,
-                              "every clip is shorter than 0.5 s, too short for a self score; "
-                              "use an absolute or percentile threshold");
-        for (auto& s : scale)
-            if (std::isnan(s)) s = typical;
-    }
+        clips, self_batch, [&](int, int) { return absolute; }, context, group);
+    // Rank 0 finds the self scores and each clip's scale for the relative rule, and tells the others.
+    result.self_scores.resize(count);
+    std::vector<double> scale(count);
+    const std::string scale_bytes = gather_checked(
+        group, [] { return std::string(); },
+        [&](std::vector<std::string>&) {
+            for (int c = 0; c < count; ++c) {
+                auto& self = pairs[pair_index(c, c)];
+                self = std::move(self_searches[c].front());
+                // A clip that repeats itself exactly (a hand-made loop) scores 0 one cycle apart;
+                // its scale is then a small part of how different its own frames are from each other.
+                const double band = median_of_finite(self.band_minimum);
+                result.self_scores[c] =
+                    std::isnan(band) ? band : std::max(band, loop_floor * self.median_score);
+                self.band_minimum = {};
+            }
+            scale = result.self_scores;
+            if (options.rule == threshold_rule::relative) {
+                const double typical = median_of_finite(result.self_scores);
+                if (std::isnan(typical))
+                    throw input_error(clips.empty() ? std::string("clips") : clips.front().name,
+                                      "every clip is shorter than 0.5 s, too short for a self score; "
+                                      "use an absolute or percentile threshold");
+                for (auto& s : scale)
+                    if (std::isnan(s)) s = typical;
+            }
+            byte_writer out;
+            out.values(std::span<const double>(scale));
+            return std::move(out).bytes();
+        });
+    scale = byte_reader(scale_bytes).values<double>();
     const auto pair_threshold = [&](int ca, int cb) -> std::optional<double> {
         if (options.rule == threshold_rule::relative)
             return options.relative_threshold * std::max(scale[ca], scale[cb]);
         return absolute;
     };
-    std::vector<std::pair<int, int>> others;
-    for (int ca = 0; ca < count; ++ca)
-        for (int cb = ca + 1; cb < count; ++cb) others.emplace_back(ca, cb);
-    auto both_ways = search_pairs(clips, others, pair_threshold, context, merging);
-    for (std::size_t p = 0; p < others.size(); ++p) {
-        const auto [ca, cb] = others[p];
+    auto both_ways = search_pairs(clips, other_batch, pair_threshold, context, group);
+    if (group.rank() != 0) return std::nullopt;
+    const auto& others_list = other_batch.pairs;
+    for (std::size_t p = 0; p < others_list.size(); ++p) {
+        const auto [ca, cb] = others_list[p];
         pairs[pair_index(ca, cb)] = std::move(both_ways[p][0]);
         pairs[pair_index(cb, ca)] = std::move(both_ways[p][1]);
     }
@@ -345,8 +469,15 @@ transition_search_result find_transition_candidates(std::span<const frame_featur
             result.spares.insert(result.spares.end(), pair.spares.begin(), pair.spares.end());
             pair = {};
         }
-    result.pairs_scored = context.total;
+    for (const auto& a : clips)
+        for (const auto& b : clips) result.pairs_scored += static_cast<std::uint64_t>(a.frames) * b.frames;
     return result;
+}
+
+transition_search_result find_transition_candidates(std::span<const frame_features> clips,
+                                                    const transition_search_options& options,
+                                                    const progress_callback& progress) {
+    return *find_transition_candidates(clips, options, single_process(), progress);
 }
 
 }  // namespace motion

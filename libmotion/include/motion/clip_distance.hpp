@@ -6,10 +6,13 @@
 #include <motion/features.hpp>
 #include <motion/period.hpp>
 #include <motion/timewarp.hpp>
+#include <optional>
 #include <span>
 #include <vector>
 
 namespace motion {
+
+class process_group;
 
 struct clip_comparison {
     double distance = 0;   ///< mean frame score along the curve
@@ -43,5 +46,13 @@ clip_comparison compare_clips(const frame_features& a, const frame_features& b, 
 /// count.
 Eigen::MatrixXd clip_distance_table(const std::vector<frame_features>& clips, int threads = 0,
                                     int slope_limit = 2, std::span<const gait_period> given_periods = {});
+
+/// The same split over the ranks of a group (<motion/process_group.hpp>): each rank finds the
+/// periods of its share of the clips and compares its share of the pairs (dealt by the work each
+/// takes), rank 0 gathers them. The table on rank 0, the same numbers as one process's; nothing
+/// on the others. An error on any rank throws group_error on every rank.
+std::optional<Eigen::MatrixXd> clip_distance_table(const std::vector<frame_features>& clips,
+                                                   process_group& group, int threads = 0, int slope_limit = 2,
+                                                   std::span<const gait_period> given_periods = {});
 
 }  // namespace motion

@@ -16,6 +16,8 @@
 
 namespace motion {
 
+class process_group;
+
 /// How to build a graph. Every field has a default measured on the Bandai Namco sets in
 /// ../shared/data (docs/graph.md); validate() names the first field out of range.
 struct graph_build_settings {
@@ -124,6 +126,20 @@ graph_build_result build_motion_graph(std::span<const frame_features> features,
 graph_build_result build_motion_graph(std::span<const clip> clips, const metric& m,
                                       const graph_build_settings& settings,
                                       const progress_callback& progress = {});
+
+/// The same split over the ranks of a group (<motion/process_group.hpp>, e.g. MPI's): every rank
+/// makes every clip's features and scores its share of the tiles; rank 0 gathers what they found
+/// and finishes the graph as one process would, to the same bytes for any group size. The
+/// result on rank 0, nothing on the others. An error on any rank while they work together throws
+/// group_error on every rank; what fails once rank 0 finishes alone (build_error) is rank 0's.
+std::optional<graph_build_result> build_motion_graph(std::span<const frame_features> features,
+                                                     const graph_build_settings& settings,
+                                                     process_group& group,
+                                                     const progress_callback& progress = {});
+std::optional<graph_build_result> build_motion_graph(std::span<const clip> clips, const metric& m,
+                                                     const graph_build_settings& settings,
+                                                     process_group& group,
+                                                     const progress_callback& progress = {});
 
 /// The transition for a candidate: the alignment of its centre pair and the least-cost blending
 /// curve (within the slope limit) through the scores of its blend windows, 2 half + 1 frames each.

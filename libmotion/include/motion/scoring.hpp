@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <motion/features.hpp>
 #include <span>
 
@@ -44,6 +45,10 @@ struct scoring_options {
     /// diagonal are scored (those on it made symmetric) and those above it visited both ways: a
     /// clip's whole matrix, symmetric to the bit, for a little over half the work.
     bool mirror = false;
+    /// Only the tiles [first_tile, last_tile) of their numbering (tile_layout): a rank's share of
+    /// a job split over processes. All by default.
+    std::size_t first_tile = 0;
+    std::size_t last_tile = std::numeric_limits<std::size_t>::max();
 };
 
 /// Called once per tile, in no fixed order, one call at a time unless concurrent_visits is set.

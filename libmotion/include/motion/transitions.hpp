@@ -10,6 +10,8 @@
 
 namespace motion {
 
+class process_group;
+
 /// How the score threshold of a clip pair is set.
 enum class threshold_rule {
     /// Relative to the two clips' own scale: `relative_threshold` times the larger of their self
@@ -86,5 +88,15 @@ using progress_callback = std::function<void(std::uint64_t done, std::uint64_t t
 transition_search_result find_transition_candidates(std::span<const frame_features> clips,
                                                     const transition_search_options& options,
                                                     const progress_callback& progress = {});
+
+/// The same split over the ranks of a group (<motion/process_group.hpp>): every rank holds all
+/// the clips, scores its share of the tiles (dealt by tile_layout::cost with deal_by_cost) and
+/// sends what it found to rank 0, which merges it. The result, on rank 0, is the same as one
+/// process's for any group size; the other ranks get nothing. Progress counts the rank's own
+/// share. An error on any rank throws group_error on every rank (a group of one: as above).
+std::optional<transition_search_result> find_transition_candidates(std::span<const frame_features> clips,
+                                                                   const transition_search_options& options,
+                                                                   process_group& group,
+                                                                   const progress_callback& progress = {});
 
 }  // namespace motion
