@@ -26,6 +26,7 @@ add_executable(unit_tests
   graph_test.cpp
   walkgen_test.cpp
   path_test.cpp
+  process_group_test.cpp
   viewer_page_test.cpp
   fuzz_test.cpp
 )
@@ -104,6 +105,9 @@ endif()
 add_executable(bench_scoring bench/bench_scoring.cpp)
 target_link_libraries(bench_scoring PRIVATE motion::motion motion_warnings)
 target_compile_definitions(bench_scoring PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}")
+add_executable(bench_cluster bench/bench_cluster.cpp)
+target_link_libraries(bench_cluster PRIVATE motion::motion motion_warnings)
+target_compile_definitions(bench_cluster PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}")
 
 # Every public header compiles on its own: each names what it needs.
 file(GLOB public_headers ${PROJECT_SOURCE_DIR}/libmotion/include/motion/*.hpp)
