@@ -344,3 +344,10 @@ add_test(NAME cli.path_schema_rejects_one_point
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/validate_json.py ${PROJECT_SOURCE_DIR}/docs/path.schema.json
                  ${work}/one_point.json)
 set_tests_properties(cli.path_schema_rejects_one_point PROPERTIES PASS_REGULAR_EXPRESSION "one_point\\.json: points: \\[\\[0, 0\\]\\] is too short")
+
+if(NOT MOTION_MPI)
+  # A graphbuild without MPI refuses to be one of several ranks: each would do the whole job.
+  cli_test(mpi_not_built EXIT 1 ARGS build ${bandai} --out ${work}/mpi_refused.json NO_FILE ${work}/mpi_refused.json
+           STDERR "graphbuild: error: mpirun: this graphbuild was built without MPI, so each of the 2 ranks would do the whole job; build with -DMOTION_MPI=ON (docs/cluster.md)")
+  set_tests_properties(cli.mpi_not_built PROPERTIES ENVIRONMENT OMPI_COMM_WORLD_SIZE=2)
+endif()
