@@ -13,6 +13,17 @@ namespace {
 
 motion::process_group* made = nullptr;
 
+/// The copies of this program a launcher started together, and the launcher, as far as the
+/// environment tells: one, and nothing, for a program started by hand.
+std::pair<long, std::string> launched_tasks() {
+    for (const auto& [variable, launcher] : {std::pair{"OMPI_COMM_WORLD_SIZE", "mpirun"},
+                                             {"PMI_SIZE", "mpiexec"},
+                                             {"SLURM_STEP_NUM_TASKS", "srun"}})
+        if (const char* value = std::getenv(variable); value && std::atol(value) > 1)
+            return {std::atol(value), launcher};
+    return {1, ""};
+}
+
 }  // namespace
 
 motion::process_group& job_group() {
@@ -22,14 +33,21 @@ motion::process_group& job_group() {
         made = &world;
         return world;
     }
+#endif
+    // Copies that do not form one job would each do the whole job and write the same files.
+    if (const auto [tasks, launcher] = launched_tasks(); tasks > 1) {
+#ifdef MOTION_MPI
+        throw motion::input_error(launcher, "started " + std::to_string(tasks) +
+                                                " copies without MPI's process management, so each would do "
+                                                "the whole job; run them with srun --mpi=pmix or mpirun "
+                                                "(docs/cluster.md)");
 #else
-    // Each rank would do the whole job and write the same files.
-    if (const char* size = std::getenv("OMPI_COMM_WORLD_SIZE"); size && std::string(size) != "1")
-        throw motion::input_error("mpirun", "this graphbuild was built without MPI, so each of the " +
-                                                std::string(size) +
+        throw motion::input_error(launcher, "this graphbuild was built without MPI, so each of the " +
+                                                std::to_string(tasks) +
                                                 " ranks would do the whole job; build with -DMOTION_MPI=ON "
                                                 "(docs/cluster.md)");
 #endif
+    }
     made = &motion::single_process();
     return *made;
 }
@@ -39,7 +57,7 @@ int job_rank() {
 }
 
 std::string rank_prefix() {
-    return made && made->size() > 1 ? "rank " + std::to_string(made->rank()) + ": " : "";
+    return made && made->rank() > 0 ? "rank " + std::to_string(made->rank()) + ": " : "";
 }
 
 int leave_job(int exit_code) {

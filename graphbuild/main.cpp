@@ -75,7 +75,10 @@ int main(int argc, char** argv) {
                            : e.kind() == motion::failure_kind::other  ? 3
                                                                       : 1;
         if (graphbuild::job_rank() != 0) return status;
-        std::cerr << "graphbuild: error: " << e.what() << "\n" << std::flush;
+        std::cerr << (status == 3 ? "graphbuild: internal error (a bug; please report it): "
+                                  : "graphbuild: error: ")
+                  << e.what() << "\n"
+                  << std::flush;
         return graphbuild::leave_job(status);
     } catch (const std::bad_alloc&) {
         std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << "out of memory\n";

@@ -41,7 +41,8 @@ std::vector<motion::clip> locomotion_clips(std::initializer_list<const char*> na
 
 TEST_CASE("deal_by_cost cuts contiguous runs of about equal cost", "[group]") {
     const auto runs_of = [](const std::vector<std::uint64_t>& costs, int parts) {
-        return motion::deal_by_cost(costs.size(), [&](std::size_t k) { return costs[k]; }, parts);
+        return motion::deal_by_cost(
+            costs.size(), [&](std::size_t k) { return costs[k]; }, parts);
     };
     // One large piece: the small one before it makes a part of its own.
     auto runs = runs_of({1, 100}, 2);
@@ -91,9 +92,12 @@ TEST_CASE("tile_layout numbers the tiles score_tiles visits, and a range scores 
         CHECK(t >= layout.first_tile(place.pair));
         CHECK(t < layout.first_tile(place.pair + 1));
         for (int i = place.row_begin; i < place.row_end; ++i)
-            for (int j = place.col_begin; j < place.col_end; ++j) CHECK(covered[place.pair].insert({i, j}).second);
-        const auto rows = std::min(extents[place.pair].rows, place.row_end + 1) - std::max(0, place.row_begin - 1);
-        const auto cols = std::min(extents[place.pair].cols, place.col_end + 1) - std::max(0, place.col_begin - 1);
+            for (int j = place.col_begin; j < place.col_end; ++j)
+                CHECK(covered[place.pair].insert({i, j}).second);
+        const auto rows =
+            std::min(extents[place.pair].rows, place.row_end + 1) - std::max(0, place.row_begin - 1);
+        const auto cols =
+            std::min(extents[place.pair].cols, place.col_end + 1) - std::max(0, place.col_begin - 1);
         CHECK(layout.cost(t) == static_cast<std::uint64_t>(rows * cols));
     }
     CHECK(covered[1].size() == 130u * 70u);
@@ -155,9 +159,8 @@ TEST_CASE("ranks check together: each failing rank and its error named on every 
         }
     }
     SECTION("every rank fails alike, or two differently") {
-        auto escaped = team.run([](motion::process_group& group) {
-            motion::run_checked(group, [] { throw std::bad_alloc(); });
-        });
+        auto escaped = team.run(
+            [](motion::process_group& group) { motion::run_checked(group, [] { throw std::bad_alloc(); }); });
         for (const auto& e : escaped) CHECK(message_of(e) == "every rank: out of memory");
         escaped = team.run([](motion::process_group& group) {
             motion::run_checked(group, [&] {
@@ -177,17 +180,20 @@ TEST_CASE("ranks check together: each failing rank and its error named on every 
                 [](std::vector<std::string>&) -> std::string { throw motion::input_error("clips", "none"); });
         });
         CHECK(joined == std::vector<std::string>(3, "012"));
-        for (const auto& e : escaped) CHECK(message_of(e) == "rank 0: clips: none");
+        // The job's own error, found while finishing: no rank to blame.
+        for (const auto& e : escaped) CHECK(message_of(e) == "clips: none");
     }
     SECTION("a group of one passes the error unchanged") {
-        CHECK_THROWS_AS(motion::run_checked(motion::single_process(), [] { throw motion::input_error("a", "b"); }),
-                        motion::input_error);
+        CHECK_THROWS_AS(
+            motion::run_checked(motion::single_process(), [] { throw motion::input_error("a", "b"); }),
+            motion::input_error);
     }
 }
 
 TEST_CASE("a graph built over 1 to 4 ranks is one process's, to the byte", "[group]") {
-    const auto clips = locomotion_clips({"run_normal_001", "run_normal_002", "walk_normal_004", "walk_normal_005",
-                                         "walk-turn-left_normal_001", "walk-turn-right_normal_001"});
+    const auto clips =
+        locomotion_clips({"run_normal_001", "run_normal_002", "walk_normal_004", "walk_normal_005",
+                          "walk-turn-left_normal_001", "walk-turn-right_normal_001"});
     motion::graph_build_settings settings;
     settings.threads = 1;
     SECTION("relative rule") {}

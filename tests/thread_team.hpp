@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <motion/process_group.hpp>
 #include <stdexcept>
 #include <string>
@@ -16,7 +17,7 @@
 /// assertions are for the test's own thread: the ranks record, the test checks after.
 class thread_team {
   public:
-    explicit thread_team(int size) : size_(size), meet_(size), slots_(size), sent_(size) {}
+    explicit thread_team(int size) : size_(size), slots_(size), sent_(size) {}
 
     /// Bytes each rank has sent to rank 0 so far (its gathered parts; rank 0's own count too).
     const std::vector<std::uint64_t>& bytes_sent() const { return sent_; }
@@ -24,6 +25,7 @@ class thread_team {
     /// Runs work(group) on every rank at once; the exceptions that escape, per rank.
     std::vector<std::exception_ptr> run(const std::function<void(motion::process_group&)>& work) {
         std::vector<std::exception_ptr> escaped(size_);
+        meet_ = std::make_unique<std::barrier<>>(size_);  // a run's own: ranks that end leave it
         std::vector<std::thread> ranks;
         for (int r = 0; r < size_; ++r)
             ranks.emplace_back([&, r] {
@@ -33,6 +35,7 @@ class thread_team {
                 } catch (...) {
                     escaped[r] = std::current_exception();
                 }
+                meet_->arrive_and_drop();  // a rank that threw early: the others fail rather than wait
             });
         for (auto& t : ranks) t.join();
         return escaped;
@@ -47,17 +50,17 @@ class thread_team {
         std::vector<std::string> gather(const std::string& bytes) override {
             team_.sent_[rank_] += bytes.size();
             team_.slots_[rank_] = bytes;
-            team_.meet_.arrive_and_wait();
+            team_.meet_->arrive_and_wait();
             std::vector<std::string> all;
             if (rank_ == 0) all = team_.slots_;
-            team_.meet_.arrive_and_wait();
+            team_.meet_->arrive_and_wait();
             return all;
         }
         std::string broadcast(const std::string& bytes) override {
             if (rank_ == 0) team_.shared_ = bytes;
-            team_.meet_.arrive_and_wait();
+            team_.meet_->arrive_and_wait();
             std::string out = team_.shared_;
-            team_.meet_.arrive_and_wait();
+            team_.meet_->arrive_and_wait();
             return out;
         }
         void abort(int) override { throw std::logic_error("a rank aborted the job"); }
@@ -68,7 +71,7 @@ class thread_team {
     };
 
     int size_;
-    std::barrier<> meet_;
+    std::unique_ptr<std::barrier<>> meet_;
     std::vector<std::string> slots_;
     std::vector<std::uint64_t> sent_;
     std::string shared_;

@@ -6,28 +6,17 @@
 #include <motion/mpi_group.hpp>
 #include <stdexcept>
 
+// MPI's calls are not checked one by one: MPI_COMM_WORLD's default error handler,
+// MPI_ERRORS_ARE_FATAL, ends the whole job on any failure of communication.
+
 namespace motion {
 namespace {
 
 // MPI counts are ints: larger messages go in pieces of this many bytes.
 constexpr std::size_t piece_bytes = std::size_t{1} << 30;
 
-void check(int status, const char* call) {
-    if (status != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + call + " failed");
-}
-
-void send_bytes(const std::string& bytes, int to) {
-    for (std::size_t at = 0; at < bytes.size(); at += piece_bytes)
-        check(MPI_Send(bytes.data() + at, static_cast<int>(std::min(piece_bytes, bytes.size() - at)),
-                       MPI_BYTE, to, 0, MPI_COMM_WORLD),
-              "MPI_Send");
-}
-
-void receive_bytes(std::string& bytes, int from) {
-    for (std::size_t at = 0; at < bytes.size(); at += piece_bytes)
-        check(MPI_Recv(bytes.data() + at, static_cast<int>(std::min(piece_bytes, bytes.size() - at)),
-                       MPI_BYTE, from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-              "MPI_Recv");
+std::size_t piece(const std::string& bytes, std::size_t at) {
+    return std::min(piece_bytes, bytes.size() - at);
 }
 
 }  // namespace
@@ -41,9 +30,13 @@ bool launched_as_mpi_rank() {
 
 mpi_group::mpi_group() {
     int provided = 0;
-    check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
-    check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
-    check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    if (provided < MPI_THREAD_FUNNELED) {
+        MPI_Finalize();
+        throw std::runtime_error("this MPI cannot run alongside the scoring threads (MPI_THREAD_FUNNELED)");
+    }
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
 }
 
 mpi_group::~mpi_group() {
@@ -57,29 +50,29 @@ void mpi_group::abort(int exit_code) {
 std::vector<std::string> mpi_group::gather(const std::string& bytes) {
     auto length = static_cast<std::uint64_t>(bytes.size());
     std::vector<std::uint64_t> lengths(rank_ == 0 ? size_ : 0);
-    check(MPI_Gather(&length, 1, MPI_UINT64_T, lengths.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD),
-          "MPI_Gather");
+    MPI_Gather(&length, 1, MPI_UINT64_T, lengths.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     if (rank_ != 0) {
-        send_bytes(bytes, 0);
+        for (std::size_t at = 0; at < bytes.size(); at += piece_bytes)
+            MPI_Send(bytes.data() + at, static_cast<int>(piece(bytes, at)), MPI_BYTE, 0, 0, MPI_COMM_WORLD);
         return {};
     }
     std::vector<std::string> parts(size_);
     parts[0] = bytes;
     for (int r = 1; r < size_; ++r) {
         parts[r].resize(lengths[r]);
-        receive_bytes(parts[r], r);
+        for (std::size_t at = 0; at < parts[r].size(); at += piece_bytes)
+            MPI_Recv(parts[r].data() + at, static_cast<int>(piece(parts[r], at)), MPI_BYTE, r, 0,
+                     MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     }
     return parts;
 }
 
 std::string mpi_group::broadcast(const std::string& bytes) {
     auto length = static_cast<std::uint64_t>(bytes.size());
-    check(MPI_Bcast(&length, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");
+    MPI_Bcast(&length, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     std::string out = rank_ == 0 ? bytes : std::string(length, '\0');
     for (std::size_t at = 0; at < out.size(); at += piece_bytes)
-        check(MPI_Bcast(out.data() + at, static_cast<int>(std::min(piece_bytes, out.size() - at)), MPI_BYTE,
-                        0, MPI_COMM_WORLD),
-              "MPI_Bcast");
+        MPI_Bcast(out.data() + at, static_cast<int>(piece(out, at)), MPI_BYTE, 0, MPI_COMM_WORLD);
     return out;
 }
 

@@ -35,7 +35,8 @@ class byte_writer {
 
 class byte_reader {
   public:
-    explicit byte_reader(std::string_view bytes) : rest_(bytes) {}
+    explicit byte_reader(std::string_view bytes) : rest_(bytes), size_(bytes.size()) {}
+    explicit byte_reader(std::string&&) = delete;  // would read a temporary gone
     template <class T>
     T value() {
         T v;
@@ -55,6 +56,8 @@ class byte_reader {
         return {chars.begin(), chars.end()};
     }
     bool done() const { return rest_.empty(); }
+    /// Bytes read so far.
+    std::size_t consumed() const { return size_ - rest_.size(); }
 
   private:
     std::string_view take(std::size_t n) {
@@ -64,6 +67,7 @@ class byte_reader {
         return part;
     }
     std::string_view rest_;
+    std::size_t size_;
 };
 
 }  // namespace motion

@@ -4,6 +4,7 @@
 #include <motion/process_group.hpp>
 #include <motion/settings_error.hpp>
 #include <new>
+#include <optional>
 
 #include "byte_stream.hpp"
 
@@ -40,38 +41,53 @@ std::pair<failure_kind, std::string> describe_current_exception() {
     }
 }
 
-/// A rank's status: "" when it went well, else its kind as one byte and its message.
-std::string failure_status() {
-    const auto [kind, message] = describe_current_exception();
-    return static_cast<char>('0' + static_cast<int>(kind)) + message;
+/// What went wrong on a rank: what a rank tells rank 0 before its part, and rank 0 every rank
+/// before its result (nothing when all went well).
+struct failure {
+    failure_kind kind = failure_kind::other;
+    std::string message;
+};
+
+failure current_failure() {
+    auto [kind, message] = describe_current_exception();
+    return {kind, std::move(message)};
 }
 
-/// The failures of `statuses` (one per rank) as one message, each distinct error once with its
-/// ranks; empty when none failed.
-std::pair<failure_kind, std::string> combined_failures(const std::vector<std::string>& statuses) {
+void write_status(byte_writer& out, const std::optional<failure>& status) {
+    out.value(static_cast<std::uint8_t>(status ? 1 + static_cast<int>(status->kind) : 0));
+    if (status) out.text(status->message);
+}
+
+std::optional<failure> read_status(byte_reader& in) {
+    const auto code = in.value<std::uint8_t>();
+    if (code == 0) return std::nullopt;
+    return failure{static_cast<failure_kind>(code - 1), in.text()};
+}
+
+/// The failures of the ranks (one entry per rank) as one, each distinct error once with its
+/// ranks, the kind the first failing rank's; nothing when none failed.
+std::optional<failure> combined_failures(const std::vector<std::optional<failure>>& statuses) {
     std::map<std::string, std::vector<int>> ranks_of;  // message -> ranks
     std::vector<std::string> order;
-    failure_kind first = failure_kind::other;
+    std::optional<failure> first;
     for (int r = 0; r < static_cast<int>(statuses.size()); ++r) {
-        if (statuses[r].empty()) continue;
-        const std::string message = statuses[r].substr(1);
-        if (order.empty()) first = static_cast<failure_kind>(statuses[r][0] - '0');
-        if (!ranks_of.contains(message)) order.push_back(message);
-        ranks_of[message].push_back(r);
+        if (!statuses[r]) continue;
+        if (!first) first = failure{statuses[r]->kind, ""};
+        if (!ranks_of.contains(statuses[r]->message)) order.push_back(statuses[r]->message);
+        ranks_of[statuses[r]->message].push_back(r);
     }
-    std::string text;
     for (const auto& message : order) {
         const auto& ranks = ranks_of[message];
         std::string who;
-        if (ranks.size() == statuses.size() && ranks.size() > 1) {
+        if (ranks.size() == statuses.size()) {
             who = "every rank";
         } else {
             who = ranks.size() == 1 ? "rank " : "ranks ";
             for (std::size_t k = 0; k < ranks.size(); ++k) who += (k ? ", " : "") + std::to_string(ranks[k]);
         }
-        text += (text.empty() ? "" : "; ") + who + ": " + message;
+        first->message += (first->message.empty() ? "" : "; ") + who + ": " + message;
     }
-    return {first, text};
+    return first;
 }
 
 }  // namespace
@@ -87,53 +103,47 @@ std::string gather_checked(process_group& group, const std::function<std::string
         std::vector<std::string> parts{part()};
         return finish(parts);
     }
-    // A rank sends its status before its part, so that rank 0 can finish only when all went well.
+    // A rank sends its status, then its part: rank 0 finishes only when every rank went well.
     std::string mine;
     try {
+        std::string bytes = part();
         byte_writer out;
-        out.text("");
-        out.text(part());
-        mine = std::move(out).bytes();
+        write_status(out, std::nullopt);
+        mine = std::move(out).bytes() + bytes;
     } catch (...) {
         byte_writer out;
-        out.text(failure_status());
+        write_status(out, current_failure());
         mine = std::move(out).bytes();
     }
     std::vector<std::string> gathered = group.gather(mine);
-    std::string verdict;  // on rank 0: "" and the result, or the combined failure
+    mine = {};
+    std::string verdict;  // on rank 0: the status, then the result
     if (group.rank() == 0) {
-        std::vector<std::string> statuses, parts;
-        for (const auto& bytes : gathered) {
+        std::vector<std::optional<failure>> statuses;
+        for (auto& bytes : gathered) {
             byte_reader in(bytes);
-            statuses.push_back(in.text());
-            parts.push_back(statuses.back().empty() ? in.text() : std::string());
+            statuses.push_back(read_status(in));
+            bytes.erase(0, in.consumed());  // the part, in place: the parts can be most of rank 0's memory
+        }
+        std::optional<failure> verdict_status = combined_failures(statuses);
+        std::string result;
+        if (!verdict_status) {
+            try {
+                result = finish(gathered);
+            } catch (...) {
+                // The job's own error, found once every part is in (not any one rank's).
+                verdict_status = current_failure();
+            }
         }
         gathered.clear();
-        auto [kind, failures] = combined_failures(statuses);
         byte_writer out;
-        if (failures.empty()) {
-            try {
-                std::string result = finish(parts);
-                out.text("");
-                out.text(result);
-            } catch (const group_error& e) {
-                // Already about the ranks (e.g. that they differ): told as it is.
-                out.text(static_cast<char>('0' + static_cast<int>(e.kind())) + std::string(e.what()));
-            } catch (...) {
-                std::vector<std::string> own(static_cast<std::size_t>(group.size()));
-                own[0] = failure_status();
-                out.text(own[0].substr(0, 1) + combined_failures(own).second);
-            }
-        } else {
-            out.text(static_cast<char>('0' + static_cast<int>(kind)) + failures);
-        }
-        verdict = std::move(out).bytes();
+        write_status(out, verdict_status);
+        verdict = std::move(out).bytes() + result;
     }
     const std::string shared = group.broadcast(verdict);
     byte_reader in(shared);
-    const std::string status = in.text();
-    if (!status.empty()) throw group_error(status.substr(1), static_cast<failure_kind>(status[0] - '0'));
-    return in.text();
+    if (const auto status = read_status(in)) throw group_error(status->message, status->kind);
+    return shared.substr(in.consumed());
 }
 
 void run_checked(process_group& group, const std::function<void()>& work) {

@@ -39,8 +39,13 @@ inline void require_same_inputs(process_group& group, std::span<const frame_feat
                 out.text(c.name);
                 out.value(c.frames);
                 out.value(c.frame_time);
-                out.value(hash_values(c.cloud_z, hash_values(c.cloud_x)));
-                out.value(hash_values(c.local_rotations.x, hash_values(c.local_rotations.w)));
+                std::uint64_t h = hash_values(c.cloud_z, hash_values(c.cloud_x));
+                for (const auto* track :
+                     {&c.positions.x, &c.positions.y, &c.positions.z, &c.velocities.x, &c.velocities.y,
+                      &c.velocities.z, &c.local_rotations.w, &c.local_rotations.x, &c.local_rotations.y,
+                      &c.local_rotations.z, &c.pelvis_rotation})
+                    h = hash_values(*track, h);
+                out.value(h);
             }
             return std::move(out).bytes();
         },

@@ -267,15 +267,17 @@ class pair_direction {
     std::unique_ptr<score_histogram> self_histogram_;  ///< a clip with itself only: 40 KiB
 };
 
-/// The clip pairs a search scores together, as score_tiles gets them, and their tiles.
+/// The clip pairs a search scores together, as score_tiles gets them, their tiles, and the run of
+/// tiles this rank scores.
 struct pair_batch {
     std::vector<std::pair<int, int>> pairs;
     std::vector<clip_pair> scored;
     scoring_options scoring;
     tile_layout layout;
+    work_range mine;
 
     pair_batch(std::span<const frame_features> clips, std::vector<std::pair<int, int>> list,
-               const transition_search_options& options)
+               const transition_search_options& options, const process_group& group)
         : pairs(std::move(list)),
           scored([&] {
               std::vector<clip_pair> out;
@@ -284,13 +286,11 @@ struct pair_batch {
           }()),
           scoring{
               .threads = options.threads, .halo = options.radius, .concurrent_visits = true, .mirror = true},
-          layout(scored, scoring) {}
-
-    /// The tiles of rank `rank` of `ranks`, dealt by their cost.
-    work_range share(int rank, int ranks) const {
-        return deal_by_cost(
-            layout.count(), [&](std::size_t t) { return layout.cost(t); }, ranks)[rank];
-    }
+          layout(scored, scoring),
+          mine(group.size() == 1 ? work_range{0, layout.count()}
+                                 : deal_by_cost(
+                                       layout.count(), [&](std::size_t t) { return layout.cost(t); },
+                                       group.size())[group.rank()]) {}
 };
 
 /// Scores each clip pair (a, b) of the batch once and searches both directions, a to b and b to a,
@@ -304,7 +304,7 @@ std::vector<std::vector<pair_search>> search_pairs(
     const std::function<std::optional<double>(int, int)>& threshold, pair_search_context& context,
     process_group& group) {
     const auto& pairs = batch.pairs;
-    const work_range mine = batch.share(group.rank(), group.size());
+    const work_range& mine = batch.mine;
     // Rank 0 searches every pair; another rank only those its tiles touch.
     const auto touched = [&](std::size_t p) {
         return group.rank() == 0 ||
@@ -392,12 +392,12 @@ std::optional<transition_search_result> find_transition_candidates(std::span<con
     for (int c = 0; c < count; ++c) selves.emplace_back(c, c);
     for (int ca = 0; ca < count; ++ca)
         for (int cb = ca + 1; cb < count; ++cb) others.emplace_back(ca, cb);
-    const pair_batch self_batch(clips, std::move(selves), options);
-    const pair_batch other_batch(clips, std::move(others), options);
+    const pair_batch self_batch(clips, std::move(selves), options, group);
+    const pair_batch other_batch(clips, std::move(others), options, group);
     // Progress counts this rank's frame pairs, each direction of a mirrored tile once.
     for (const auto* batch : {&self_batch, &other_batch}) {
-        const work_range mine = batch->share(group.rank(), group.size());
-        for (std::size_t t = mine.begin; t < mine.end; ++t) context.total += batch->layout.visited(t);
+        for (std::size_t t = batch->mine.begin; t < batch->mine.end; ++t)
+            context.total += batch->layout.visited(t);
     }
     auto self_searches = search_pairs(
         clips, self_batch, [&](int, int) { return absolute; }, context, group);

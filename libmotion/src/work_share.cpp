@@ -10,12 +10,14 @@ std::vector<work_range> deal_by_cost(std::size_t count, const std::function<std:
     for (std::size_t k = 0; k < count; ++k) total += cost(k);
     std::vector<work_range> out(static_cast<std::size_t>(parts));
     // Part p's run starts at the first piece whose middle lies at or past p / parts of the total
-    // cost (in integers, so that every rank cuts at the same piece).
+    // cost, in doubles: their products cannot overflow, and they round alike on every rank.
     std::size_t part = 1;
     std::uint64_t before = 0;
     for (std::size_t k = 0; k < count && part < out.size(); ++k) {
         const std::uint64_t here = cost(k);
-        while (part < out.size() && (2 * before + here) * out.size() >= 2 * part * total)
+        while (part < out.size() &&
+               static_cast<double>(2 * before + here) * static_cast<double>(out.size()) >=
+                   2.0 * static_cast<double>(part) * static_cast<double>(total))
             out[part++].begin = k;
         before += here;
     }

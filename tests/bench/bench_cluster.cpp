@@ -50,7 +50,8 @@ struct batch_deal {
 };
 
 batch_deal deal(const motion::tile_layout& layout, const std::vector<std::uint32_t>& costs, int ranks) {
-    const auto runs = motion::deal_by_cost(costs.size(), [&](std::size_t t) { return costs[t]; }, ranks);
+    const auto runs = motion::deal_by_cost(
+        costs.size(), [&](std::size_t t) { return costs[t]; }, ranks);
     batch_deal out{std::vector<std::uint64_t>(ranks), std::vector<std::uint64_t>(ranks)};
     for (int r = 0; r < ranks; ++r) {
         const auto& run = runs[r];
@@ -102,7 +103,8 @@ balance balance_of(const search_layout& layout, const std::vector<std::uint32_t>
 int main(int argc, char** argv) {
     const std::string data = argc > 1 ? argv[1] : MOTION_DATA_DIR;
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    std::printf("bench_cluster: %u cores here; ranks simulated by threads, one scoring thread each\n\n", cores);
+    std::printf("bench_cluster: %u cores here; ranks simulated by threads, one scoring thread each\n\n",
+                cores);
 
     // The 68-clip set, alone and over simulated ranks.
     auto start = std::chrono::steady_clock::now();
@@ -122,7 +124,8 @@ int main(int argc, char** argv) {
     motion::graph_build_settings settings;
     settings.threads = 1;
     start = std::chrono::steady_clock::now();
-    const auto alone = motion::build_motion_graph(std::span<const motion::frame_features>(features), settings);
+    const auto alone =
+        motion::build_motion_graph(std::span<const motion::frame_features>(features), settings);
     const double alone_seconds = seconds_since(start);
     const std::string alone_json = motion::graph_json({alone.graph, settings, alone.report});
     // The scoring alone, for the rate per core.
@@ -137,11 +140,14 @@ int main(int argc, char** argv) {
     const auto found = motion::find_transition_candidates(features, search);
     const double search_seconds = seconds_since(start);
     const double pairs = static_cast<double>(found.pairs_scored);
-    std::printf("68-clip locomotion set: %zu clips, %lld frames at 30 fps, %.3g frame pairs\n", features.size(),
-                static_cast<long long>(total_frames), pairs);
-    std::printf("  alone, 1 thread: reading %.2f s, features %.2f s, search %.2f s (%.3g pairs/s, each pair of two clips "
-                "scored once for both ways), build %.2f s, %zu candidates\n\n",
-                read_seconds, feature_seconds, search_seconds, pairs / search_seconds, alone_seconds, found.candidates.size());
+    std::printf("68-clip locomotion set: %zu clips, %lld frames at 30 fps, %.3g frame pairs\n",
+                features.size(), static_cast<long long>(total_frames), pairs);
+    std::printf(
+        "  alone, 1 thread: reading %.2f s, features %.2f s, search %.2f s (%.3g pairs/s, each pair of two "
+        "clips "
+        "scored once for both ways), build %.2f s, %zu candidates\n\n",
+        read_seconds, feature_seconds, search_seconds, pairs / search_seconds, alone_seconds,
+        found.candidates.size());
 
     const double candidates_per_pair = static_cast<double>(found.candidates.size()) / pairs;
     const search_layout real = layout_of(frames);
@@ -152,8 +158,8 @@ int main(int argc, char** argv) {
         thread_team team(ranks);
         std::string built;
         const auto escaped = team.run([&](motion::process_group& group) {
-            const auto result =
-                motion::build_motion_graph(std::span<const motion::frame_features>(features), settings, group);
+            const auto result = motion::build_motion_graph(std::span<const motion::frame_features>(features),
+                                                           settings, group);
             if (result) built = motion::graph_json({result->graph, settings, result->report});
         });
         if (std::any_of(escaped.begin(), escaped.end(), [](const auto& e) { return bool(e); })) {
@@ -163,29 +169,30 @@ int main(int argc, char** argv) {
         // Rank 0 sends nothing but its statuses; the others' parts are what crosses the network.
         const auto& sent = team.bytes_sent();
         const std::uint64_t largest = ranks > 1 ? *std::max_element(sent.begin() + 1, sent.end()) : 0;
-        const double mean = ranks > 1 ? static_cast<double>(std::accumulate(sent.begin() + 1, sent.end(),
-                                                                            std::uint64_t{0})) /
-                                            (ranks - 1)
-                                      : 0.0;
+        const double mean =
+            ranks > 1 ? static_cast<double>(std::accumulate(sent.begin() + 1, sent.end(), std::uint64_t{0})) /
+                            (ranks - 1)
+                      : 0.0;
         const balance b = balance_of(real, real_self_costs, real_other_costs, ranks, candidates_per_pair);
-        std::printf("%7d %10s %10.3f %14llu %14.0f %16.0f %16llu\n", ranks, built == alone_json ? "yes" : "NO",
-                    b.imbalance, static_cast<unsigned long long>(largest), mean, b.largest_bytes,
-                    static_cast<unsigned long long>(b.largest_pairs_touched));
+        std::printf("%7d %10s %10.3f %14llu %14.0f %16.0f %16llu\n", ranks,
+                    built == alone_json ? "yes" : "NO", b.imbalance, static_cast<unsigned long long>(largest),
+                    mean, b.largest_bytes, static_cast<unsigned long long>(b.largest_pairs_touched));
     }
 
     // A synthetic library of 500 000 frames: takes of 10 s to 100 s at 30 fps, dealt only.
     std::mt19937 random(2026);
     std::vector<int> library;
     for (std::int64_t sum = 0; sum < 500'000;) {
-        const int take = std::min<int>(300 + static_cast<int>(random() % 2701), static_cast<int>(500'000 - sum));
+        const int take =
+            std::min<int>(300 + static_cast<int>(random() % 2701), static_cast<int>(500'000 - sum));
         library.push_back(take);
         sum += take;
     }
     start = std::chrono::steady_clock::now();
     const search_layout synthetic = layout_of(library);
     const auto self_costs = costs_of(synthetic.selves), other_costs = costs_of(synthetic.others);
-    std::printf("\nsynthetic library: %zu takes, 500000 frames, %zu tiles (laid out in %.1f s)\n", library.size(),
-                synthetic.selves.count() + synthetic.others.count(), seconds_since(start));
+    std::printf("\nsynthetic library: %zu takes, 500000 frames, %zu tiles (laid out in %.1f s)\n",
+                library.size(), synthetic.selves.count() + synthetic.others.count(), seconds_since(start));
     std::printf("%7s %10s %16s %16s %20s\n", "ranks", "imbalance", "modelled sent", "pairs touched",
                 "tiles per rank");
     for (const int ranks : {2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048}) {
@@ -202,27 +209,32 @@ int main(int argc, char** argv) {
     const int nodes = 64, cores_per_node = 32;
     std::vector<int> big;
     for (std::int64_t sum = 0; sum < 540'000;) {
-        const int take = std::min<int>(300 + static_cast<int>(random() % 2701), static_cast<int>(540'000 - sum));
+        const int take =
+            std::min<int>(300 + static_cast<int>(random() % 2701), static_cast<int>(540'000 - sum));
         big.push_back(take);
         sum += take;
     }
     const search_layout big_layout = layout_of(big);
-    const balance big_balance = balance_of(big_layout, costs_of(big_layout.selves), costs_of(big_layout.others),
-                                           nodes, candidates_per_pair);
+    const balance big_balance = balance_of(big_layout, costs_of(big_layout.selves),
+                                           costs_of(big_layout.others), nodes, candidates_per_pair);
     const double scoring = library_pairs / (rate_per_core * nodes * cores_per_node) * big_balance.imbalance;
     // Every node reads every file (one thread per file) and makes every clip's features.
-    const double features_each =
-        (read_seconds + feature_seconds) / static_cast<double>(total_frames) * library_frames / cores_per_node;
+    const double features_each = (read_seconds + feature_seconds) / static_cast<double>(total_frames) *
+                                 library_frames / cores_per_node;
     const double candidates = static_cast<double>(found.candidates.size()) / pairs * library_pairs;
-    const double finish = (alone_seconds - search_seconds) / static_cast<double>(found.candidates.size()) * candidates;
-    std::printf("\nprediction, 540000 frames (%zu takes) on %d nodes x %d cores, one rank of %d threads per node:\n",
-                big.size(), nodes, cores_per_node, cores_per_node);
-    std::printf("  %.3g frame pairs at %.3g pairs/s per core (measured here), imbalance %.4f: scoring %.0f s\n",
-                library_pairs, rate_per_core, big_balance.imbalance, scoring);
-    std::printf("  reading and features on every node: %.1f s; each rank sends about %.0f MiB to rank 0 (%.1f s "
-                "at 10 Gbit/s, one after another: %.0f s)\n",
-                features_each, big_balance.largest_bytes / (1 << 20), big_balance.largest_bytes * 8 / 1e10,
-                big_balance.largest_bytes * 8 / 1e10 * (nodes - 1));
+    const double finish =
+        (alone_seconds - search_seconds) / static_cast<double>(found.candidates.size()) * candidates;
+    std::printf(
+        "\nprediction, 540000 frames (%zu takes) on %d nodes x %d cores, one rank of %d threads per node:\n",
+        big.size(), nodes, cores_per_node, cores_per_node);
+    std::printf(
+        "  %.3g frame pairs at %.3g pairs/s per core (measured here), imbalance %.4f: scoring %.0f s\n",
+        library_pairs, rate_per_core, big_balance.imbalance, scoring);
+    std::printf(
+        "  reading and features on every node: %.1f s; each rank sends about %.0f MiB to rank 0 (%.1f s "
+        "at 10 Gbit/s, one after another: %.0f s)\n",
+        features_each, big_balance.largest_bytes / (1 << 20), big_balance.largest_bytes * 8 / 1e10,
+        big_balance.largest_bytes * 8 / 1e10 * (nodes - 1));
     std::printf("  candidates gathered on rank 0: %.3g (%.1f GiB at 20 bytes)\n", candidates,
                 candidates * 20 / (1 << 30));
     std::printf("  rank 0 finishing the graph (at this set's time per candidate): %.0f s\n", finish);

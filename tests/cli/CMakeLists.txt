@@ -345,6 +345,10 @@ add_test(NAME cli.path_schema_rejects_one_point
                  ${work}/one_point.json)
 set_tests_properties(cli.path_schema_rejects_one_point PROPERTIES PASS_REGULAR_EXPRESSION "one_point\\.json: points: \\[\\[0, 0\\]\\] is too short")
 
+# Copies started by srun without MPI's process management would each do the whole job.
+cli_test(srun_without_mpi EXIT 1 ARGS build ${bandai} --out ${work}/srun_refused.json NO_FILE ${work}/srun_refused.json
+         STDERR_MATCHES "^graphbuild: error: srun: (started 4 copies without MPI's process management|this graphbuild was built without MPI, so each of the 4 ranks)")
+set_tests_properties(cli.srun_without_mpi PROPERTIES ENVIRONMENT SLURM_STEP_NUM_TASKS=4)
 if(NOT MOTION_MPI)
   # A graphbuild without MPI refuses to be one of several ranks: each would do the whole job.
   cli_test(mpi_not_built EXIT 1 ARGS build ${bandai} --out ${work}/mpi_refused.json NO_FILE ${work}/mpi_refused.json

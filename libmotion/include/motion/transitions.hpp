@@ -92,7 +92,8 @@ transition_search_result find_transition_candidates(std::span<const frame_featur
 /// The same split over the ranks of a group (<motion/process_group.hpp>): every rank holds all
 /// the clips, scores its share of the tiles (dealt by tile_layout::cost with deal_by_cost) and
 /// sends what it found to rank 0, which merges it. The result, on rank 0, is the same as one
-/// process's for any group size; the other ranks get nothing. Progress counts the rank's own
+/// process's for any group size; the other ranks get nothing. Every rank must be given the same
+/// clips and options (build_motion_graph checks that they are). Progress counts the rank's own
 /// share. An error on any rank throws group_error on every rank (a group of one: as above).
 std::optional<transition_search_result> find_transition_candidates(std::span<const frame_features> clips,
                                                                    const transition_search_options& options,
