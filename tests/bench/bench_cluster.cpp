@@ -98,6 +98,18 @@ balance balance_of(const search_layout& layout, const std::vector<std::uint32_t>
     return {longest * ranks / total, touched, bytes};
 }
 
+/// Frame counts of takes of 10 s to 100 s at 30 fps, `frames` in all.
+std::vector<int> synthetic_library(std::int64_t frames, std::mt19937& random) {
+    std::vector<int> takes;
+    for (std::int64_t sum = 0; sum < frames;) {
+        const int take =
+            std::min<int>(300 + static_cast<int>(random() % 2701), static_cast<int>(frames - sum));
+        takes.push_back(take);
+        sum += take;
+    }
+    return takes;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -181,13 +193,7 @@ int main(int argc, char** argv) {
 
     // A synthetic library of 500 000 frames: takes of 10 s to 100 s at 30 fps, dealt only.
     std::mt19937 random(2026);
-    std::vector<int> library;
-    for (std::int64_t sum = 0; sum < 500'000;) {
-        const int take =
-            std::min<int>(300 + static_cast<int>(random() % 2701), static_cast<int>(500'000 - sum));
-        library.push_back(take);
-        sum += take;
-    }
+    const std::vector<int> library = synthetic_library(500'000, random);
     start = std::chrono::steady_clock::now();
     const search_layout synthetic = layout_of(library);
     const auto self_costs = costs_of(synthetic.selves), other_costs = costs_of(synthetic.others);
@@ -207,13 +213,7 @@ int main(int argc, char** argv) {
     const double library_pairs = library_frames * library_frames;
     const double rate_per_core = pairs / search_seconds;
     const int nodes = 64, cores_per_node = 32;
-    std::vector<int> big;
-    for (std::int64_t sum = 0; sum < 540'000;) {
-        const int take =
-            std::min<int>(300 + static_cast<int>(random() % 2701), static_cast<int>(540'000 - sum));
-        big.push_back(take);
-        sum += take;
-    }
+    const std::vector<int> big = synthetic_library(540'000, random);
     const search_layout big_layout = layout_of(big);
     const balance big_balance = balance_of(big_layout, costs_of(big_layout.selves),
                                            costs_of(big_layout.others), nodes, candidates_per_pair);
