@@ -169,19 +169,44 @@ TEST_CASE("ranks check together: each failing rank and its error named on every 
         });
         for (const auto& e : escaped) CHECK(message_of(e) == "rank 1: broke on 1; rank 2: broke on 2");
     }
-    SECTION("rank 0 finishes from every part, or fails finishing") {
+    SECTION("rank 0 takes every part in rank order and finishes, or fails finishing") {
         std::vector<std::string> joined(3);
         const auto escaped = team.run([&](motion::process_group& group) {
+            std::string parts;  // rank 0's
             joined[group.rank()] = motion::gather_checked(
                 group, [&] { return std::to_string(group.rank()); },
-                [](std::vector<std::string>& parts) { return parts[0] + parts[1] + parts[2]; });
+                [&](int rank, std::string& part) { parts += std::to_string(rank) + "=" + part + " "; },
+                [&] { return parts; });
             motion::gather_checked(
-                group, [] { return std::string(); },
-                [](std::vector<std::string>&) -> std::string { throw motion::input_error("clips", "none"); });
+                group, [] { return std::string(); }, [](int, std::string&) {},
+                []() -> std::string { throw motion::input_error("clips", "none"); });
         });
-        CHECK(joined == std::vector<std::string>(3, "012"));
+        CHECK(joined == std::vector<std::string>(3, "0=0 1=1 2=2 "));
         // The job's own error, found while finishing: no rank to blame.
         for (const auto& e : escaped) CHECK(message_of(e) == "clips: none");
+    }
+    SECTION("a part rank 0 cannot take, or a rank failing after others' parts were taken") {
+        auto escaped = team.run([](motion::process_group& group) {
+            motion::gather_checked(
+                group, [] { return std::string("part"); },
+                [](int rank, std::string&) {
+                    if (rank == 2) throw std::runtime_error("a rank's message is cut short");
+                },
+                [] { return std::string(); });
+        });
+        for (const auto& e : escaped) CHECK(message_of(e) == "a rank's message is cut short");
+        int taken = 0;
+        escaped = team.run([&](motion::process_group& group) {
+            motion::gather_checked(
+                group,
+                [&]() -> std::string {
+                    if (group.rank() == 1) throw motion::input_error("walk.bvh", "gone");
+                    return "part";
+                },
+                [&](int, std::string&) { ++taken; }, [] { return std::string(); });
+        });
+        CHECK(taken == 1);  // rank 0's own; none after rank 1 failed
+        for (const auto& e : escaped) CHECK(message_of(e) == "rank 1: walk.bvh: gone");
     }
     SECTION("a group of one passes the error unchanged") {
         CHECK_THROWS_AS(

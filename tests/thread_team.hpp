@@ -47,14 +47,16 @@ class thread_team {
         member(thread_team& team, int rank) : team_(team), rank_(rank) {}
         int rank() const override { return rank_; }
         int size() const override { return team_.size_; }
-        std::vector<std::string> gather(const std::string& bytes) override {
+        void gather(std::string bytes, const std::function<void(int, std::string&)>& receive) override {
             team_.sent_[rank_] += bytes.size();
-            team_.slots_[rank_] = bytes;
+            team_.slots_[rank_] = std::move(bytes);
             team_.meet_->arrive_and_wait();
-            std::vector<std::string> all;
-            if (rank_ == 0) all = team_.slots_;
+            if (rank_ == 0)
+                for (int r = 0; r < team_.size_; ++r) {
+                    receive(r, team_.slots_[r]);
+                    team_.slots_[r] = {};
+                }
             team_.meet_->arrive_and_wait();
-            return all;
         }
         std::string broadcast(const std::string& bytes) override {
             if (rank_ == 0) team_.shared_ = bytes;

@@ -47,24 +47,24 @@ void mpi_group::abort(int exit_code) {
     MPI_Abort(MPI_COMM_WORLD, exit_code);
 }
 
-std::vector<std::string> mpi_group::gather(const std::string& bytes) {
+void mpi_group::gather(std::string bytes, const std::function<void(int, std::string&)>& receive) {
     auto length = static_cast<std::uint64_t>(bytes.size());
     std::vector<std::uint64_t> lengths(rank_ == 0 ? size_ : 0);
     MPI_Gather(&length, 1, MPI_UINT64_T, lengths.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     if (rank_ != 0) {
         for (std::size_t at = 0; at < bytes.size(); at += piece_bytes)
             MPI_Send(bytes.data() + at, static_cast<int>(piece(bytes, at)), MPI_BYTE, 0, 0, MPI_COMM_WORLD);
-        return {};
+        return;
     }
-    std::vector<std::string> parts(size_);
-    parts[0] = bytes;
+    receive(0, bytes);
     for (int r = 1; r < size_; ++r) {
-        parts[r].resize(lengths[r]);
-        for (std::size_t at = 0; at < parts[r].size(); at += piece_bytes)
-            MPI_Recv(parts[r].data() + at, static_cast<int>(piece(parts[r], at)), MPI_BYTE, r, 0,
-                     MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        // Rank by rank, the others wait in their sends: rank 0 holds one part at a time.
+        std::string part(lengths[r], '\0');
+        for (std::size_t at = 0; at < part.size(); at += piece_bytes)
+            MPI_Recv(part.data() + at, static_cast<int>(piece(part, at)), MPI_BYTE, r, 0, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE);
+        receive(r, part);
     }
-    return parts;
 }
 
 std::string mpi_group::broadcast(const std::string& bytes) {

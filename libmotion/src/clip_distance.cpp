@@ -5,7 +5,6 @@
 #include <motion/scoring.hpp>
 #include <motion/work_share.hpp>
 #include <stdexcept>
-#include <utility>
 
 #include "byte_stream.hpp"
 #include "same_inputs.hpp"
@@ -104,6 +103,7 @@ std::optional<Eigen::MatrixXd> clip_distance_table(const std::vector<frame_featu
         const work_range mine = deal_by_cost(
             clips.size(), [&](std::size_t k) { return static_cast<std::uint64_t>(clips[k].frames); },
             group.size())[group.rank()];
+        std::string joined;
         const std::string period_bytes = gather_checked(
             group,
             [&] {
@@ -112,11 +112,7 @@ std::optional<Eigen::MatrixXd> clip_distance_table(const std::vector<frame_featu
                 for (const auto& p : found) save_period(out, p);
                 return std::move(out).bytes();
             },
-            [](std::vector<std::string>& parts) {
-                std::string joined;
-                for (auto& part : parts) joined += std::exchange(part, {});
-                return joined;
-            });
+            [&](int, std::string& part) { joined += part; }, [&] { return std::move(joined); });
         byte_reader all(period_bytes);
         for (int k = 0; k < n; ++k) periods.push_back(load_period(all));
     }
@@ -133,6 +129,7 @@ std::optional<Eigen::MatrixXd> clip_distance_table(const std::vector<frame_featu
         },
         group.size())[group.rank()];
     Eigen::MatrixXd table = Eigen::MatrixXd::Zero(n, n);
+    std::size_t taken = 0;  // the parts hold the pairs' distances in order, rank after rank
     gather_checked(
         group,
         [&] {
@@ -145,18 +142,17 @@ std::optional<Eigen::MatrixXd> clip_distance_table(const std::vector<frame_featu
             out.values(std::span<const double>(found));
             return std::move(out).bytes();
         },
-        [&](std::vector<std::string>& parts) {
-            std::size_t k = 0;  // the parts hold the pairs' distances in order, rank after rank
-            for (const auto& part : parts) {
-                byte_reader in(part);
-                for (const double d : in.values<double>()) {
-                    if (k >= pairs.size())
-                        throw std::runtime_error("the ranks sent more distances than pairs");
-                    const auto [a, b] = pairs[k++];
-                    table(a, b) = table(b, a) = d;
-                }
+        [&](int, std::string& part) {
+            byte_reader in(part);
+            for (const double d : in.values<double>()) {
+                if (taken >= pairs.size())
+                    throw std::runtime_error("the ranks sent more distances than pairs");
+                const auto [a, b] = pairs[taken++];
+                table(a, b) = table(b, a) = d;
             }
-            if (k != pairs.size()) throw std::runtime_error("the ranks sent fewer distances than pairs");
+        },
+        [&] {
+            if (taken != pairs.size()) throw std::runtime_error("the ranks sent fewer distances than pairs");
             return std::string();
         });
     if (group.rank() != 0) return std::nullopt;

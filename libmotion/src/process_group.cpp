@@ -15,7 +15,9 @@ class alone final : public process_group {
   public:
     int rank() const override { return 0; }
     int size() const override { return 1; }
-    std::vector<std::string> gather(const std::string& bytes) override { return {bytes}; }
+    void gather(std::string bytes, const std::function<void(int, std::string&)>& receive) override {
+        receive(0, bytes);
+    }
     std::string broadcast(const std::string& bytes) override { return bytes; }
     void abort(int) override {}
 };
@@ -98,12 +100,14 @@ process_group& single_process() {
 }
 
 std::string gather_checked(process_group& group, const std::function<std::string()>& part,
-                           const std::function<std::string(std::vector<std::string>&)>& finish) {
+                           const std::function<void(int, std::string&)>& take,
+                           const std::function<std::string()>& finish) {
     if (group.size() == 1) {
-        std::vector<std::string> parts{part()};
-        return finish(parts);
+        std::string mine = part();
+        take(0, mine);
+        return finish();
     }
-    // A rank sends its status, then its part: rank 0 finishes only when every rank went well.
+    // A rank sends its status, then its part: rank 0 takes parts only while every rank went well.
     std::string mine;
     try {
         std::string bytes = part();
@@ -115,27 +119,34 @@ std::string gather_checked(process_group& group, const std::function<std::string
         write_status(out, current_failure());
         mine = std::move(out).bytes();
     }
-    std::vector<std::string> gathered = group.gather(mine);
-    mine = {};
+    std::vector<std::optional<failure>> statuses;
+    bool failed = false;
+    std::optional<failure> taking;  // rank 0's own failure while it takes the parts
+    group.gather(std::move(mine), [&](int rank, std::string& bytes) {
+        byte_reader in(bytes);
+        statuses.push_back(read_status(in));
+        failed = failed || statuses.back();
+        if (failed || taking) return;
+        bytes.erase(0, in.consumed());
+        try {
+            take(rank, bytes);
+        } catch (...) {
+            taking = current_failure();  // a part rank 0 cannot take: the job's error, not the rank's
+        }
+    });
     std::string verdict;  // on rank 0: the status, then the result
     if (group.rank() == 0) {
-        std::vector<std::optional<failure>> statuses;
-        for (auto& bytes : gathered) {
-            byte_reader in(bytes);
-            statuses.push_back(read_status(in));
-            bytes.erase(0, in.consumed());  // the part, in place: the parts can be most of rank 0's memory
-        }
         std::optional<failure> verdict_status = combined_failures(statuses);
+        if (!verdict_status) verdict_status = taking;
         std::string result;
         if (!verdict_status) {
             try {
-                result = finish(gathered);
+                result = finish();
             } catch (...) {
                 // The job's own error, found once every part is in (not any one rank's).
                 verdict_status = current_failure();
             }
         }
-        gathered.clear();
         byte_writer out;
         write_status(out, verdict_status);
         verdict = std::move(out).bytes() + result;
@@ -153,7 +164,7 @@ void run_checked(process_group& group, const std::function<void()>& work) {
             work();
             return std::string();
         },
-        [](std::vector<std::string>&) { return std::string(); });
+        [](int, std::string&) {}, [] { return std::string(); });
 }
 
 }  // namespace motion

@@ -9,6 +9,7 @@
 #include <motion/process_group.hpp>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "byte_stream.hpp"
 
@@ -28,6 +29,8 @@ std::uint64_t hash_values(const Matrix& m, std::uint64_t h = 1469598103934665603
 inline void require_same_inputs(process_group& group, std::span<const frame_features> clips,
                                 const std::string& settings) {
     if (group.size() == 1) return;
+    std::string first;  // rank 0's digest
+    std::vector<int> differ;
     gather_checked(
         group,
         [&] {
@@ -49,17 +52,21 @@ inline void require_same_inputs(process_group& group, std::span<const frame_feat
             }
             return std::move(out).bytes();
         },
-        [&](std::vector<std::string>& parts) {
-            std::string differ;
-            for (std::size_t r = 1; r < parts.size(); ++r)
-                if (parts[r] != parts[0]) differ += (differ.empty() ? "" : ", ") + std::to_string(r);
-            if (!differ.empty())
-                throw group_error("rank" + std::string(differ.find(',') == std::string::npos ? " " : "s ") +
-                                      differ +
-                                      ": the clips, metric or settings differ from rank 0's: every rank "
-                                      "must be given the same job (the same files, as seen from each node)",
-                                  failure_kind::input);
-            return std::string();
+        [&](int rank, std::string& digest) {
+            if (rank == 0)
+                first = std::move(digest);
+            else if (digest != first)
+                differ.push_back(rank);
+        },
+        [&] {
+            if (differ.empty()) return std::string();
+            std::string ranks = differ.size() == 1 ? "rank " : "ranks ";
+            for (std::size_t k = 0; k < differ.size(); ++k)
+                ranks += (k ? ", " : "") + std::to_string(differ[k]);
+            throw group_error(ranks +
+                                  ": the clips, metric or settings differ from rank 0's: every rank must be "
+                                  "given the same job (the same files, as seen from each node)",
+                              failure_kind::input);
         });
 }
 

@@ -340,19 +340,17 @@ std::vector<std::vector<pair_search>> search_pairs(
             }
             return std::move(out).bytes();
         },
-        [&](std::vector<std::string>& parts) {
-            for (std::size_t r = 1; r < parts.size(); ++r) {
-                byte_reader in(parts[r]);
-                context.histogram.merge(in);
-                while (!in.done()) {
-                    const auto p = in.value<std::uint64_t>();
-                    if (p >= pairs.size()) throw std::runtime_error("a rank's message names no pair");
-                    for (auto& direction : directions[p]) direction.merge(in);
-                }
-                parts[r] = {};
+        [&](int rank, std::string& part) {
+            if (rank == 0) return;  // rank 0's own tiles are in already
+            byte_reader in(part);
+            context.histogram.merge(in);
+            while (!in.done()) {
+                const auto p = in.value<std::uint64_t>();
+                if (p >= pairs.size()) throw std::runtime_error("a rank's message names no pair");
+                for (auto& direction : directions[p]) direction.merge(in);
             }
-            return std::string();
-        });
+        },
+        [] { return std::string(); });
     if (group.rank() != 0) return {};
     std::vector<std::vector<pair_search>> found(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p)
@@ -405,8 +403,8 @@ std::optional<transition_search_result> find_transition_candidates(std::span<con
     result.self_scores.resize(count);
     std::vector<double> scale(count);
     const std::string scale_bytes = gather_checked(
-        group, [] { return std::string(); },
-        [&](std::vector<std::string>&) {
+        group, [] { return std::string(); }, [](int, std::string&) {},
+        [&] {
             for (int c = 0; c < count; ++c) {
                 auto& self = pairs[pair_index(c, c)];
                 self = std::move(self_searches[c].front());

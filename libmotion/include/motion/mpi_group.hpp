@@ -21,7 +21,7 @@ class mpi_group final : public process_group {
 
     int rank() const override { return rank_; }
     int size() const override { return size_; }
-    std::vector<std::string> gather(const std::string& bytes) override;
+    void gather(std::string bytes, const std::function<void(int, std::string&)>& receive) override;
     std::string broadcast(const std::string& bytes) override;
     /// MPI_Abort: mpirun ends every rank.
     void abort(int exit_code) override;

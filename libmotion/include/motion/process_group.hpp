@@ -16,8 +16,10 @@ class process_group {
     virtual ~process_group() = default;
     virtual int rank() const = 0;
     virtual int size() const = 0;
-    /// Every rank's bytes on rank 0, in rank order; an empty list on the others.
-    virtual std::vector<std::string> gather(const std::string& bytes) = 0;
+    /// Every rank's bytes to rank 0, which hands them to receive(rank, bytes) one rank after
+    /// another in rank order (its own first), each let go before the next arrives, so that rank 0
+    /// holds one part at a time; on the other ranks `receive` is not called.
+    virtual void gather(std::string bytes, const std::function<void(int, std::string&)>& receive) = 0;
     /// Rank 0's bytes on every rank (`bytes` is read on rank 0 only).
     virtual std::string broadcast(const std::string& bytes) = 0;
     /// Ends every rank of the job at once with `exit_code`, from one rank: for an error that
@@ -49,10 +51,12 @@ class group_error : public std::runtime_error {
 /// group_error. On a group of one, `work`'s own exception passes unchanged.
 void run_checked(process_group& group, const std::function<void()>& work);
 
-/// One step of work split over the group: part() on every rank, finish(parts) on rank 0 with every
-/// rank's part in rank order, whose result every rank returns. An exception in either, on any rank,
-/// throws group_error on every rank (on a group of one, passes unchanged).
+/// One step of work split over the group: part() on every rank; on rank 0, take(rank, bytes) for
+/// every rank's part in rank order (its own first), then finish(), whose result every rank
+/// returns. An exception in any of them, on any rank, throws group_error on every rank (on a
+/// group of one, passes unchanged). Once a rank has failed, rank 0 takes no more parts.
 std::string gather_checked(process_group& group, const std::function<std::string()>& part,
-                           const std::function<std::string(std::vector<std::string>&)>& finish);
+                           const std::function<void(int, std::string&)>& take,
+                           const std::function<std::string()>& finish);
 
 }  // namespace motion
