@@ -20,6 +20,16 @@
 #define MOTIONGRAPH_VERSION "unknown"
 #endif
 
+namespace {
+
+/// An error line on stderr in one write: under mpirun, the ranks' output is interleaved by the
+/// write, and a line written in pieces can be cut by another rank's.
+void tell(const std::string& line) {
+    std::cerr << (line + "\n") << std::flush;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     motion::remove_temporaries_on_signals();
     CLI::App app{"graphbuild: motion graphs from BVH clips, scored by a perceptual metric"};
@@ -60,13 +70,13 @@ int main(int argc, char** argv) {
                   << "\n(graphbuild --help, or graphbuild COMMAND --help)\n";
         return 2;
     } catch (const motion::settings_error& e) {
-        std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << e.what() << "\n";
+        tell("graphbuild: error: " + graphbuild::rank_prefix() + e.what());
         return graphbuild::leave_job(2);
     } catch (const motion::input_error& e) {
-        std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << e.what() << "\n";
+        tell("graphbuild: error: " + graphbuild::rank_prefix() + e.what());
         return graphbuild::leave_job(1);
     } catch (const motion::build_error& e) {
-        std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << e.what() << "\n";
+        tell("graphbuild: error: " + graphbuild::rank_prefix() + e.what());
         return graphbuild::leave_job(1);
     } catch (const motion::group_error& e) {
         // Every rank of an MPI job holds the same error: rank 0 tells it and ends the job, so that
@@ -75,17 +85,15 @@ int main(int argc, char** argv) {
                            : e.kind() == motion::failure_kind::other  ? 3
                                                                       : 1;
         if (graphbuild::job_rank() != 0) return status;
-        std::cerr << (status == 3 ? "graphbuild: internal error (a bug; please report it): "
-                                  : "graphbuild: error: ")
-                  << e.what() << "\n"
-                  << std::flush;
+        tell(
+            (status == 3 ? "graphbuild: internal error (a bug; please report it): " : "graphbuild: error: ") +
+            std::string(e.what()));
         return graphbuild::leave_job(status);
     } catch (const std::bad_alloc&) {
-        std::cerr << "graphbuild: error: " << graphbuild::rank_prefix() << "out of memory\n";
+        tell("graphbuild: error: " + graphbuild::rank_prefix() + "out of memory");
         return graphbuild::leave_job(1);
     } catch (const std::exception& e) {
-        std::cerr << "graphbuild: internal error (a bug; please report it): " << graphbuild::rank_prefix()
-                  << e.what() << "\n";
+        tell("graphbuild: internal error (a bug; please report it): " + graphbuild::rank_prefix() + e.what());
         return graphbuild::leave_job(3);
     }
     return 0;

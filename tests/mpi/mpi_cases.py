@@ -120,12 +120,12 @@ elif CASE == "faults":
                  2, "graphbuild: error: --radius: must be in [1, 1000], got 0")
     # Out of memory on one rank: 80 MB of address space holds MPI and the clips, not the scoring.
     # Exit 1 as a rule; on some machines the starved rank's MPI then crashes (exit 139) as the job
-    # ends, after the error is out.
+    # ends, after the error is out, and its banner may come between rank 0's words.
     everything = [str(LOCOMOTION)]
     ends_cleanly("rank 1 out of memory",
                  run(None, mpmd=[(1, graph + everything),
                                  (1, ["sh", "-c", 'ulimit -v 80000; exec "$0" "$@"'] + graph + everything)]),
-                 None, "graphbuild: error: rank 1: out of memory")
+                 None, "rank 1: out of memory")
     # A rank killed while the others score (one second of processor time, then SIGKILL).
     p = run(None, mpmd=[(1, graph + everything),
                         (1, ["sh", "-c", 'ulimit -t 1; exec "$0" "$@"'] + graph + everything)])
