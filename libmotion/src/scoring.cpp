@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <motion/input_error.hpp>
 #include <motion/parallel.hpp>
 #include <motion/resample.hpp>
@@ -105,6 +106,45 @@ inline block exact_sqrt(const block& x) {
     return out;
 }
 
+/// The square root of x >= 0 to about a float's precision (relative error ~1e-7), 0 for 0: a
+/// reciprocal root estimate and one Newton step on x / sqrt(x), six instructions with AVX-512
+/// against Eigen's ten (its estimate also masks denormals with two compares and a blend).
+inline block fast_sqrt(const block& x) {
+#if defined(__AVX512F__)
+    block out;
+    for (int k = 0; k < block_width; k += 16) {
+        const __m512 value = _mm512_loadu_ps(x.data() + k);
+        // From the least normal float up, so 0 (and denormals) give a finite estimate, times 0.
+        const __m512 estimate =
+            _mm512_rsqrt14_ps(_mm512_max_ps(value, _mm512_set1_ps(std::numeric_limits<float>::min())));
+        const __m512 root = _mm512_mul_ps(value, estimate);
+        const __m512 half_estimate = _mm512_mul_ps(estimate, _mm512_set1_ps(0.5f));
+        const __m512 residual = _mm512_fnmadd_ps(root, half_estimate, _mm512_set1_ps(0.5f));
+        _mm512_storeu_ps(out.data() + k, _mm512_fmadd_ps(root, residual, root));
+    }
+    return out;
+#else
+    return x.sqrt();
+#endif
+}
+
+/// 1 / x for x >= 1, lane by lane: a reciprocal estimate and one Newton step (relative error
+/// ~1e-7) with AVX-512, instead of a divide, which was sigmoid F's hottest instruction.
+inline block reciprocal(const block& x) {
+#if defined(__AVX512F__)
+    block out;
+    for (int k = 0; k < block_width; k += 16) {
+        const __m512 value = _mm512_loadu_ps(x.data() + k);
+        const __m512 estimate = _mm512_rcp14_ps(value);
+        const __m512 residual = _mm512_fnmadd_ps(value, estimate, _mm512_set1_ps(1.0f));
+        _mm512_storeu_ps(out.data() + k, _mm512_fmadd_ps(estimate, residual, estimate));
+    }
+    return out;
+#else
+    return x.inverse();
+#endif
+}
+
 /// Lane by lane `when` where `condition` >= 0, else `otherwise`, by vector blends (Eigen's
 /// select() goes lane by lane).
 inline block where_non_negative(const block& condition, const block& when, const block& otherwise) {
@@ -136,7 +176,7 @@ inline block asin_unit(const block& a) {
     if (!any_lane_above(a, 0.5f)) return small_asin(a * a, a);
     const auto big = a > 0.5f;
     const block z = big.select(0.5f * (1.0f - a), a * a);
-    const block p = small_asin(z, big.select(z.sqrt(), a));
+    const block p = small_asin(z, big.select(fast_sqrt(z), a));
     return big.select(static_cast<float>(std::numbers::pi / 2) - 2.0f * p, p);
 }
 
@@ -216,8 +256,8 @@ inline void add_measured(block& acc, float weight, const block& x, const measure
         acc += weight * x;
     else if constexpr (kind == measure_kind::sigmoid)
         // exp(-s (x - c)) = 2^(x k + k0), one multiply-add.
-        acc += weight / (1.0f + exp2_block(x * static_cast<float>(-f.s * std::numbers::log2e) +
-                                           static_cast<float>(f.s * f.c * std::numbers::log2e)));
+        acc += weight * reciprocal(1.0f + exp2_block(x * static_cast<float>(-f.s * std::numbers::log2e) +
+                                                     static_cast<float>(f.s * f.c * std::numbers::log2e)));
     else
         acc += weight * exp2_block(static_cast<float>(f.n) * log2_block(x));  // log 0 = -inf: 0
 }
@@ -233,7 +273,7 @@ inline void add_measured_squared(block& acc, float weight, const Eigen::ArrayBas
     else if constexpr (kind == measure_kind::power)
         acc += weight * exp2_block(static_cast<float>(0.5 * f.n) * log2_block(squared));
     else
-        add_measured<kind>(acc, weight, block(squared.sqrt()), f);
+        add_measured<kind>(acc, weight, fast_sqrt(squared), f);
 }
 
 /// Calls body.template operator()<kind>() for F's kind: one instantiation of a term's loop per F.
@@ -282,7 +322,7 @@ inline void add_angle_measured(block& acc, float weight, const block& chord, con
             return;
         }
     }
-    const block half_chord = (0.5f * chord.sqrt()).min(1.0f);
+    const block half_chord = (0.5f * fast_sqrt(chord)).min(1.0f);
     add_measured<kind>(acc, weight, 4.0f * asin_unit(half_chord), f);
 }
 
@@ -302,7 +342,8 @@ using prefix_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eige
 /// Scores tiles of one clip pair. It keeps its buffers from tile to tile: one per worker.
 class tile_kernel {
   public:
-    tile_kernel(const frame_features& a, const frame_features& b) : a_(a), b_(b), h_(a.window_half) {}
+    tile_kernel(const frame_features& a, const frame_features& b)
+        : a_(a), b_(b), h_(a.window_half), root_weights_(a.cloud_weights.cwiseSqrt().cast<float>()) {}
 
     /// Scores rows [i0, i1) x columns [j0, j1) into `out`, row-major.
     void run(int i0, int i1, int j0, int j1, std::vector<float>& out) {
@@ -379,9 +420,7 @@ class tile_kernel {
         const int rows = std::min(a_.frames, i1 + h_) - row0_;
         const int cols = std::min(b_.frames, j1 + h_) - col0_;
         const int points = static_cast<int>(a_.cloud_weights.size());
-        // The weights' square roots on both sides, so that a frame's products with itself are
-        // symmetric to the bit: its cross product is then exactly 0, and so its score.
-        const auto root_w = a_.cloud_weights.cwiseSqrt().cast<float>().asDiagonal();
+        const auto root_w = root_weights_.asDiagonal();
         a_factor_.resize(rows, 2 * points);
         a_factor_.leftCols(points).noalias() = a_.centred_x.middleRows(row0_, rows) * root_w;
         a_factor_.rightCols(points).noalias() = a_.centred_z.middleRows(row0_, rows) * root_w;
@@ -621,6 +660,10 @@ class tile_kernel {
     const frame_features& a_;
     const frame_features& b_;
     const int h_;
+    // The cloud weights' square roots, on both sides of the products, so that a frame's products
+    // with itself are symmetric to the bit: its cross product is then exactly 0, and so its score.
+    // Kept in float: taken lazily in the products, each was a double root and a conversion.
+    const Eigen::VectorXf root_weights_;
     int row0_ = 0, col0_ = 0;
     using float_matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     float_matrix a_factor_, b_factor_, centred_dot_, centred_cross_;  // of cross_products
