@@ -309,21 +309,36 @@ inline block nearer_chord(float aw, float ax, float ay, float az, const Eigen::A
     return chord;
 }
 
-/// acc += weight * F(angle) for the angle 4 asin(sqrt(chord) / 2) of a squared chord.
+/// 4 asin(sqrt(chord) / 2) / sqrt(chord) for a squared chord in [0, 1] (rotations up to 120
+/// degrees): the Cephes asinf polynomial, asin(x) = x (1 + z P(z)) with x = sqrt(chord) / 2 and
+/// z = chord / 4, its factors folded into the coefficients (powers of 2: exactly).
+inline block angle_over_root_chord(const block& c) {
+    block p = block::Constant(4.2163199048e-2f / 512);
+    for (const float k :
+         {2.4181311049e-2f / 128, 4.5470025998e-2f / 32, 7.4953002686e-2f / 8, 1.6666752422e-1f / 2, 2.0f})
+        p = p * c + k;
+    return p;
+}
+
+/// The angle 4 asin(sqrt(chord) / 2) of a nearer squared chord, in [0, 2] (the two chords sum to
+/// 4): within asin's domain without a clamp.
+inline block chord_angle(const block& chord) {
+    // Rotations over 120 degrees (chord > 1) are rare: their branch only where a lane has one.
+    if (!any_lane_above(chord, 1.0f)) return fast_sqrt(chord) * angle_over_root_chord(chord);
+    return 4.0f * asin_unit(0.5f * fast_sqrt(chord));
+}
+
+/// acc += weight * F(angle) for the angle 4 asin(sqrt(chord) / 2) of a nearer squared chord.
 template <measure_kind kind>
 inline void add_angle_measured(block& acc, float weight, const block& chord, const measure& f) {
-    if constexpr (kind == measure_kind::square) {
-        // asin(x)^2 = z (1 + z P(z))^2 with z = x^2 = chord / 4: no square root where every
-        // rotation of the block is under 120 degrees (x <= 0.5), the usual case.
-        const block z = 0.25f * chord;
-        if (!any_lane_above(z, 0.25f)) {
-            const block asin_over_x = asin_polynomial(z) * z + 1.0f;
-            acc += (16.0f * weight) * (z * asin_over_x.square());
+    // Square F: angle^2 = chord (angle / sqrt(chord))^2, no square root where every rotation of
+    // the block is under 120 degrees, the usual case.
+    if constexpr (kind == measure_kind::square)
+        if (!any_lane_above(chord, 1.0f)) {
+            acc += weight * (chord * angle_over_root_chord(chord).square());
             return;
         }
-    }
-    const block half_chord = (0.5f * fast_sqrt(chord)).min(1.0f);
-    add_measured<kind>(acc, weight, 4.0f * asin_unit(half_chord), f);
+    add_measured<kind>(acc, weight, chord_angle(chord), f);
 }
 
 /// Alignment of B onto A for one row and a block of columns: cos, sin, translation, and the cos
@@ -343,7 +358,11 @@ using prefix_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eige
 class tile_kernel {
   public:
     tile_kernel(const frame_features& a, const frame_features& b)
-        : a_(a), b_(b), h_(a.window_half), root_weights_(a.cloud_weights.cwiseSqrt().cast<float>()) {}
+        : a_(a),
+          b_(b),
+          h_(a.window_half),
+          root_weights_(a.cloud_weights.cwiseSqrt().cast<float>()),
+          cloud_weight_(a.cloud_weights.sum()) {}
 
     /// Scores rows [i0, i1) x columns [j0, j1) into `out`, row-major.
     void run(int i0, int i1, int j0, int j1, std::vector<float>& out) {
@@ -438,7 +457,7 @@ class tile_kernel {
             prefix->row(0).setZero();
             prefix->col(0).setZero();
         }
-        const double weight = a_.cloud_weights.sum();
+        const double weight = cloud_weight_;
         const auto bx = b_.centroid_x.segment(col0_, cols).transpose().array();
         const auto bz = b_.centroid_z.segment(col0_, cols).transpose().array();
         // Row by row, each row adding the one above shifted by a column: whole vectors.
@@ -497,7 +516,7 @@ class tile_kernel {
 
     /// A block's window sums (floor_sums, one lane per column), in double: they cancel heavily.
     struct block_sums {
-        wide w, x, z, xb, zb, dot, cross;
+        wide per_weight, x, z, xb, zb, dot, cross;  // per_weight: 1 / the window's weight
     };
 
     /// Fills the alignment of columns [j0, j1); the rest of the block gets the identity. Both the
@@ -513,7 +532,7 @@ class tile_kernel {
     /// The sums of a block whose windows all hold 2h + 1 frame pairs, vectorized over its columns.
     block_sums block_window_sums(int i, int j0) const {
         block_sums s;
-        s.w.setConstant((2 * h_ + 1) * a_.cloud_weights.sum());
+        s.per_weight.setConstant(1 / ((2 * h_ + 1) * cloud_weight_));
         s.x.setConstant(a_.prefix_wx[i + h_ + 1] - a_.prefix_wx[i - h_]);
         s.z.setConstant(a_.prefix_wz[i + h_ + 1] - a_.prefix_wz[i - h_]);
         s.xb = wide_map(b_.prefix_wx.data() + j0 + h_ + 1) - wide_map(b_.prefix_wx.data() + j0 - h_);
@@ -531,13 +550,13 @@ class tile_kernel {
     /// (weight 1, sums 0: the identity).
     block_sums column_sums(int i, int j0, int j1) const {
         block_sums s;
-        s.w.setOnes();
+        s.per_weight.setOnes();
         for (wide* sum : {&s.x, &s.z, &s.xb, &s.zb, &s.dot, &s.cross}) sum->setZero();
-        const double weight_per_frame = a_.cloud_weights.sum();
+        const double weight_per_frame = cloud_weight_;
         for (int j = j0; j < j1; ++j) {
             const auto window = detail::window_around(i, j, h_, a_.frames, b_.frames);
             const int c = j - j0;
-            s.w[c] = window.count() * weight_per_frame;
+            s.per_weight[c] = 1 / (window.count() * weight_per_frame);
             s.x[c] = a_.prefix_wx[i + window.hi + 1] - a_.prefix_wx[i + window.lo];
             s.z[c] = a_.prefix_wz[i + window.hi + 1] - a_.prefix_wz[i + window.lo];
             s.xb[c] = b_.prefix_wx[j + window.hi + 1] - b_.prefix_wx[j + window.lo];
@@ -552,9 +571,8 @@ class tile_kernel {
     /// double (divided by the weight as one reciprocal), what follows from them in float (twice
     /// the lanes).
     static void solve_block(const block_sums& s, row_alignment& align) {
-        const wide per_weight = 1 / s.w;
-        const block numerator = (s.cross - (s.x * s.zb - s.xb * s.z) * per_weight).template cast<float>();
-        const block denominator = (s.dot - (s.x * s.xb + s.z * s.zb) * per_weight).template cast<float>();
+        const block numerator = (s.cross - (s.x * s.zb - s.xb * s.z) * s.per_weight).template cast<float>();
+        const block denominator = (s.dot - (s.x * s.xb + s.z * s.zb) * s.per_weight).template cast<float>();
         const block radius = exact_sqrt(numerator.square() + denominator.square());
         block cos = denominator / radius, sin = numerator / radius;
         // Half the yaw without cancelling: of cos(theta / 2)^2 = (radius + denominator) / (2 radius)
@@ -572,10 +590,10 @@ class tile_kernel {
         if (any_lane_at_most(radius, 0.0f))
             for (int k = 0; k < block_width; ++k)
                 if (!(radius[k] > 0)) cos[k] = half_cos[k] = 1, sin[k] = half_sin[k] = 0;
-        const block mean_x = (s.x * per_weight).template cast<float>();
-        const block mean_z = (s.z * per_weight).template cast<float>();
-        const block mean_xb = (s.xb * per_weight).template cast<float>();
-        const block mean_zb = (s.zb * per_weight).template cast<float>();
+        const block mean_x = (s.x * s.per_weight).template cast<float>();
+        const block mean_z = (s.z * s.per_weight).template cast<float>();
+        const block mean_xb = (s.xb * s.per_weight).template cast<float>();
+        const block mean_zb = (s.zb * s.per_weight).template cast<float>();
         align.cos = cos;
         align.sin = sin;
         align.x0 = mean_x - mean_xb * cos - mean_zb * sin;
@@ -664,9 +682,13 @@ class tile_kernel {
     // with itself are symmetric to the bit: its cross product is then exactly 0, and so its score.
     // Kept in float: taken lazily in the products, each was a double root and a conversion.
     const Eigen::VectorXf root_weights_;
+    const double cloud_weight_;  // the cloud weights' sum: a frame's weight in the alignment
     int row0_ = 0, col0_ = 0;
     using float_matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    float_matrix a_factor_, b_factor_, centred_dot_, centred_cross_;  // of cross_products
+    // Of cross_products. A's factor is column-major, like the features' clouds it is copied from,
+    // so that the copy runs along contiguous memory (row-major it was a transposition).
+    Eigen::MatrixXf a_factor_;
+    float_matrix b_factor_, centred_dot_, centred_cross_;
     prefix_matrix dot_, cross_;
 };
 

@@ -126,9 +126,12 @@ elif CASE == "faults":
                  run(None, mpmd=[(1, graph + everything),
                                  (1, ["sh", "-c", 'ulimit -v 80000; exec "$0" "$@"'] + graph + everything)]),
                  None, "rank 1: out of memory")
-    # A rank killed while the others score (one second of processor time, then SIGKILL).
-    p = run(None, mpmd=[(1, graph + everything),
-                        (1, ["sh", "-c", 'ulimit -t 1; exec "$0" "$@"'] + graph + everything)])
+    # A rank killed while the others score (one second of processor time, then SIGKILL). Power F,
+    # the slowest measure, so that each rank's share takes seconds (square F's takes under one).
+    slow = WORK / "power_metric.json"
+    slow.write_text('{"measure": {"kind": "power", "n": 0.3}}')
+    slow_graph = graph + everything + ["--metric", str(slow)]
+    p = run(None, mpmd=[(1, slow_graph), (1, ["sh", "-c", 'ulimit -t 1; exec "$0" "$@"'] + slow_graph)])
     check(p.returncode != 0, f"a rank killed: non-zero exit (got {p.returncode})")
     check("rank 1" in p.stderr and "signal 9" in p.stderr, "a rank killed: mpirun names the rank and the signal")
     check(not out.exists(), "a rank killed: no output file")
