@@ -40,9 +40,11 @@ using block = Eigen::Array<float, block_width, 1>;
 
 /// A tile core whose scored width, halo included, is a whole number of blocks: a halo of 1 on a
 /// 64-frame core would leave a block for 2 columns in every row, its alignment solved pair by pair.
-int fitting_tile_size(int halo) {
+/// At least three windows wide: a tile's cross products reach a window's half past it on every
+/// side, which on a 64-frame tile more than doubled them for a 0.31 s window at 120 fps.
+int fitting_tile_size(int halo, int window_half) {
     int width = tile_width;
-    while (width - 2 * halo < width / 2) width += tile_width;
+    while (width - 2 * halo < width / 2 || width < 3 * (2 * window_half + 1)) width += tile_width;
     return width - 2 * halo;
 }
 
@@ -198,7 +200,11 @@ inline block exp2_block(const block& t) {
         const packet exponent =
             simd::pmax(simd::pmin(simd::ploadu<packet>(t.data() + k), simd::pset1<packet>(127.0f)),
                        simd::pset1<packet>(lowest));
+#ifdef __AVX512F__
+        const packet whole = _mm512_roundscale_ps(exponent, _MM_FROUND_TO_NEAREST_INT);  // one instruction
+#else
         const packet whole = simd::pfloor(simd::padd(exponent, simd::pset1<packet>(0.5f)));
+#endif
         const packet x = simd::psub(exponent, whole);  // in [-0.5, 0.5)
         packet p = simd::pset1<packet>(1.535336188319500e-4f);
         for (const float c : {1.339887440266574e-3f, 9.618437357674640e-3f, 5.550332471162809e-2f,
@@ -735,10 +741,11 @@ void check_comparable(const frame_features& a, const frame_features& b) {
         throw input_error(b.name, "its features were built for another metric than " + a.name + "'s");
 }
 
-tile_layout::tile_layout(std::vector<pair_extent> pairs, const scoring_options& options)
+tile_layout::tile_layout(std::vector<pair_extent> pairs, const scoring_options& options, int window_half)
     : pairs_(std::move(pairs)),
       first_tile_{0},
-      size_(options.tile_size > 0 ? options.tile_size : fitting_tile_size(std::max(0, options.halo))),
+      size_(options.tile_size > 0 ? options.tile_size
+                                  : fitting_tile_size(std::max(0, options.halo), window_half)),
       halo_(std::max(0, options.halo)) {
     // A pair's first number is kept, not every tile: a large library has millions.
     for (const auto& pair : pairs_) {
@@ -756,7 +763,7 @@ tile_layout::tile_layout(std::span<const clip_pair> pairs, const scoring_options
                   extents.push_back({p.a->frames, p.b->frames, options.mirror && p.a == p.b});
               return extents;
           }(),
-          options) {}
+          options, pairs.empty() ? 0 : pairs.front().a->window_half) {}
 
 tile_place tile_layout::place(std::size_t tile) const {
     const auto after = std::upper_bound(first_tile_.begin(), first_tile_.end(), tile);

@@ -98,23 +98,29 @@ double fma_peak() {
 }
 
 /// Floating-point operations per frame pair as the kernel's formulas are written
-/// (libmotion/src/scoring.cpp): an add, multiply, compare, min, square root or divide counts 1, a
-/// fused multiply-add 2. Per point: positions 18 (turn 6, move and subtract 5, squared length 5,
-/// weighted sum 2), velocities 16; per joint 32 (chord 11, square root and clamp 3, asin 13, the
-/// rest 5), 27 for square F (no square root or clamp: the squared asin from the squared chord),
-/// the pelvis 12 more for its turn; the alignment 30 per pair. F's own work per value:
-/// none for square and abs, an exp and a divide for sigmoid (~25), a log and an exp for power
-/// (~45); all but square take a square root of each point's squared distance.
+/// (libmotion/src/scoring.cpp): an add, multiply, compare, min, square root, reciprocal or divide
+/// counts 1, a fused multiply-add 2, whatever instructions implement it. Per point: positions 18
+/// (turn 6, move and subtract 5, squared length 5, weighted sum 2), velocities 16; per joint 27
+/// (chord 11 and its compare 1, the angle's compare 1, square root 1, polynomial 10 and product 1,
+/// weighted sum 2; for square F no square root, the polynomial squared and times the chord), the
+/// pelvis 12 more for its turn. The alignment: the frame pair's cloud products, 8 per cloud point
+/// (sum w (x x' + z z') and sum w (x z' - z x'), two multiply-adds each), their prefix sums along
+/// the diagonals with the centroids' part 10, the window sums 4, the closed-form solve 30. F's own
+/// work per value: none for square and abs, an exp and a reciprocal for sigmoid (~25), a log and
+/// an exp for power (~45); all but square take a square root of each point's squared distance.
+/// Work a tile repeats (the products of its halo, the padding of its last block) is not counted.
 double flops_per_pair(const motion::frame_features& f, motion::measure_kind kind) {
     using motion::measure_kind;
     const double f_work = kind == measure_kind::sigmoid ? 25 : kind == measure_kind::power ? 45 : 0;
     const double root = kind == measure_kind::square ? 0 : 1;
-    const double joint = kind == measure_kind::square ? 27 : 32;
+    const double joint = 27;
     const auto count = [](const auto& v) { return static_cast<double>(v.size()); };
     const bool pelvis = f.pelvis_weight > 0;
+    const double alignment = 8 * count(f.cloud_weights) + 10 + 4 + 30;
     return (18 + root + f_work) * count(f.positions.points) +
            (16 + root + f_work) * count(f.velocities.points) +
-           (joint + f_work) * (count(f.local_rotations.joints) + (pelvis ? 1 : 0)) + (pelvis ? 12 : 0) + 30;
+           (joint + f_work) * (count(f.local_rotations.joints) + (pelvis ? 1 : 0)) + (pelvis ? 12 : 0) +
+           alignment;
 }
 
 motion::clip repeated(const motion::clip& c, int times) {
@@ -138,9 +144,9 @@ int main(int argc, char** argv) {
     std::printf("all three terms on all points; %d cores; A = %s, B = %s\n", cores, a.name.c_str(),
                 b.name.c_str());
     std::printf("one core's FMA peak, measured: %.1f GFLOP/s single precision\n", peak / 1e9);
-    std::printf("%-8s %-7s %7s %9s %12s %12s %12s %8s %8s %8s %9s %7s\n", "measure", "pair", "frames",
+    std::printf("%-8s %-7s %7s %9s %12s %12s %12s %8s %8s %8s %9s %9s %7s\n", "measure", "pair", "frames",
                 "pairs", "1 thread/s", "all cores/s", "reference/s", "x ref 1", "x ref all", "x 1 core",
-                "GFLOP/s 1", "% peak");
+                "FLOP/pair", "GFLOP/s 1", "% peak");
     const std::vector<std::pair<const char*, motion::measure>> measures{
         {"square", {motion::measure_kind::square}},
         {"abs", {motion::measure_kind::abs}},
@@ -162,10 +168,11 @@ int main(int argc, char** argv) {
             const double one = fast_rate(fa, fb, 1, checksum);
             const double all = fast_rate(fa, fb, cores, checksum);
             const double ref = reference_rate(ra, rb, m);
-            const double flops = one * flops_per_pair(fa, f.kind);
-            std::printf("%-8s %-7s %3dx%-3d %9lld %12.3g %12.3g %12.3g %8.1f %8.1f %8.2f %9.1f %6.1f%%\n",
-                        name, which, fa.frames, fb.frames, static_cast<long long>(fa.frames) * fb.frames, one,
-                        all, ref, one / ref, all / ref, all / one, flops / 1e9, 100 * flops / peak);
+            const double per_pair = flops_per_pair(fa, f.kind), flops = one * per_pair;
+            std::printf(
+                "%-8s %-7s %3dx%-3d %9lld %12.3g %12.3g %12.3g %8.1f %8.1f %8.2f %9.0f %9.1f %6.1f%%\n", name,
+                which, fa.frames, fb.frames, static_cast<long long>(fa.frames) * fb.frames, one, all, ref,
+                one / ref, all / ref, all / one, per_pair, flops / 1e9, 100 * flops / peak);
         }
     }
 

@@ -32,7 +32,9 @@ struct score_tile {
 
 struct scoring_options {
     /// Frames per side of a tile's core; 0: the kernel's choice, a core that with its halo on
-    /// both sides fills whole column blocks (64 frames without a halo, 62 with a halo of 1).
+    /// both sides fills whole column blocks (64 frames without a halo, 62 with a halo of 1), and
+    /// at least three of the metric's windows (126 with a halo of 1 for 37 frames: 0.31 s at
+    /// 120 fps).
     int tile_size = 0;
     int threads = 0;  ///< 0: all cores
     int halo = 0;     ///< frames of overlap scored around each core
