@@ -305,8 +305,9 @@ inline block nearer_chord(float aw, float ax, float ay, float az, const Eigen::A
                           const Eigen::ArrayBase<X>& bx, const Eigen::ArrayBase<Y>& by,
                           const Eigen::ArrayBase<Z>& bz) {
     const auto chord_to = [&](float side) {
-        return (aw - side * bw).square() + (ax - side * bx).square() + (ay - side * by).square() +
-               (az - side * bz).square();
+        // A's value last, as in add_point_distances: an embedded broadcast.
+        return (side * bw - aw).square() + (side * bx - ax).square() + (side * by - ay).square() +
+               (side * bz - az).square();
     };
     block chord = chord_to(1.0f);
     // The squared chords to q' and -q' sum to 4, so -q' is the nearer only where q' is over 2
@@ -622,18 +623,20 @@ class tile_kernel {
         for (std::size_t p = 0; p < pa.points.size(); ++p) {
             const block x = block::Map(bx), y = block::Map(by), z = block::Map(bz);
             for_each_row<rows>([&](int r) {
+                // T p_B - p_A, A's value last in each operation: the compiler then takes it from
+                // memory inside the instruction (an embedded broadcast) instead of a broadcast of
+                // its own, and the translation joins it before the turn's multiply-adds.
                 const row_alignment& al = align[r];
-                const auto turned_x = al.cos * x + al.sin * z;
-                const auto turned_z = al.cos * z - al.sin * x;
-                const auto squared = [&](const auto& dx, const auto& dz) {
-                    return dx.square() + (ay[r] - y).square() + dz.square();
-                };
-                if constexpr (moved)
-                    add_measured_squared<kind>(
-                        acc[r], *weight, squared(ax[r] - (turned_x + al.x0), az[r] - (turned_z + al.z0)), f);
-                else
-                    add_measured_squared<kind>(acc[r], *weight, squared(ax[r] - turned_x, az[r] - turned_z),
-                                               f);
+                block dx, dz;
+                if constexpr (moved) {
+                    dx = al.cos * x + (al.sin * z + (al.x0 - ax[r]));
+                    dz = al.cos * z + ((al.z0 - az[r]) - al.sin * x);
+                } else {
+                    dx = al.cos * x + (al.sin * z - ax[r]);
+                    dz = al.cos * z - (al.sin * x + az[r]);
+                }
+                add_measured_squared<kind>(acc[r], *weight, dx.square() + (y - ay[r]).square() + dz.square(),
+                                           f);
             });
             ax += step_a, ay += step_a, az += step_a;
             bx += step_b, by += step_b, bz += step_b;
