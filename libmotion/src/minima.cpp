@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cstring>
+#include <memory>
 #include <motion/minima.hpp>
 
 namespace motion {
@@ -12,9 +14,12 @@ std::vector<grid_minimum> local_minima(const score_tile& tile, int radius) {
     const int first_row = std::max(tile.row_begin, tile.core_row_begin - radius);
     const int last_row = std::min(tile.row_end - 1, tile.core_row_end - 1 + radius);
     // Row r's window minimum at each core column.
-    std::vector<float> across(static_cast<std::size_t>(last_row - first_row + 1) * cols);
+    // Buffers left uninitialized: every value is written before it is read (zeroing them took
+    // a fifth of the search's time on small tiles).
+    const auto across =
+        std::make_unique_for_overwrite<float[]>(static_cast<std::size_t>(last_row - first_row + 1) * cols);
     for (int r = first_row; r <= last_row; ++r) {
-        float* out = across.data() + static_cast<std::ptrdiff_t>(r - first_row) * cols;
+        float* out = across.get() + static_cast<std::ptrdiff_t>(r - first_row) * cols;
         const float* row = &tile.scores[static_cast<std::size_t>(r - tile.row_begin) * tile.cols()];
         for (int c = 0; c < cols; ++c) out[c] = row[tile.core_col_begin + c - tile.col_begin];
         for (int shift = 1; shift <= radius; ++shift) {
@@ -28,19 +33,26 @@ std::vector<grid_minimum> local_minima(const score_tile& tile, int radius) {
         }
     }
     std::vector<grid_minimum> minima;
-    std::vector<float> least(static_cast<std::size_t>(cols));
+    const auto least = std::make_unique_for_overwrite<float[]>(static_cast<std::size_t>(cols));
+    const auto is_minimum = std::make_unique_for_overwrite<char[]>(static_cast<std::size_t>(cols));
     for (int i = tile.core_row_begin; i < tile.core_row_end; ++i) {
         const int r0 = std::max(first_row, i - radius), r1 = std::min(last_row, i + radius);
-        const float* own = across.data() + static_cast<std::ptrdiff_t>(r0 - first_row) * cols;
-        std::copy(own, own + cols, least.begin());
+        const float* own = across.get() + static_cast<std::ptrdiff_t>(r0 - first_row) * cols;
+        std::copy(own, own + cols, least.get());
         for (int r = r0 + 1; r <= r1; ++r) {
-            const float* other = across.data() + static_cast<std::ptrdiff_t>(r - first_row) * cols;
+            const float* other = across.get() + static_cast<std::ptrdiff_t>(r - first_row) * cols;
             for (int c = 0; c < cols; ++c) least[c] = std::min(least[c], other[c]);
         }
-        for (int c = 0; c < cols; ++c) {
-            const int j = tile.core_col_begin + c;
-            const float value = tile.at(i, j);
-            if (value <= least[c]) minima.push_back({i, j, value});
+        // Flags by vector compares, then a byte search for the few set (about 1 pair in 200 is a
+        // minimum): a branch per pair cost more than both passes of minimums.
+        const float* values = &tile.scores[static_cast<std::size_t>(i - tile.row_begin) * tile.cols() +
+                                           (tile.core_col_begin - tile.col_begin)];
+        for (int c = 0; c < cols; ++c) is_minimum[c] = values[c] <= least[c] ? 1 : 0;
+        const char* const end = is_minimum.get() + cols;
+        for (const char* at = is_minimum.get();
+             (at = static_cast<const char*>(std::memchr(at, 1, static_cast<std::size_t>(end - at)))); ++at) {
+            const int c = static_cast<int>(at - is_minimum.get());
+            minima.push_back({i, tile.core_col_begin + c, values[c]});
         }
     }
     return minima;

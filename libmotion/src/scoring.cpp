@@ -452,7 +452,8 @@ class tile_kernel {
         a_factor_.rightCols(points).noalias() = a_.centred_z.middleRows(row0_, rows) * root_w;
         // B's factor, [x z] by coordinate, frames along the rows, padded with zeros to whole blocks.
         const int padded = (cols + block_width - 1) / block_width * block_width;
-        b_factor_.setZero(2 * points, padded);
+        b_factor_.resize(2 * points, padded);
+        b_factor_.rightCols(padded - cols).setZero();  // only the padding: the rest is copied over
         b_factor_.topLeftCorner(points, cols) = (b_.centred_x.middleRows(col0_, cols) * root_w).transpose();
         b_factor_.bottomLeftCorner(points, cols) =
             (b_.centred_z.middleRows(col0_, cols) * root_w).transpose();

@@ -11,6 +11,7 @@
 #include <motion/transitions.hpp>
 #include <motion/work_share.hpp>
 #include <mutex>
+#include <optional>
 
 #include "byte_stream.hpp"
 
@@ -187,15 +188,18 @@ class pair_direction {
                 if (leaves_last(m.i)) last.push_back(candidate);
             }
         }
-        score_histogram local, own;
+        // 40 KiB each: made only where wanted (zeroing both for every tile cost 5 % of a build).
+        std::optional<score_histogram> local, own;
+        if (want_histogram) local.emplace();
+        if (same) own.emplace();
         std::vector<float> band;
         const int rows = tile.core_row_end - tile.core_row_begin;
         if (same) band.assign(rows, std::numeric_limits<float>::infinity());
         for (int i = tile.core_row_begin; i < tile.core_row_end; ++i)
             for (int j = tile.core_col_begin; j < tile.core_col_end; ++j) {
                 const float score = tile.at(i, j);
-                if (want_histogram) local.add(score);
-                if (same) own.add(score);
+                if (want_histogram) local->add(score);
+                if (same) own->add(score);
                 const int shift = std::abs(i - j);
                 if (same && shift >= band_low_ && shift <= band_high_)
                     band[i - tile.core_row_begin] = std::min(band[i - tile.core_row_begin], score);
@@ -206,8 +210,8 @@ class pair_direction {
         first_spares_.add(first);
         last_spares_.add(last);
         found_.minima += minima;
-        if (want_histogram) context.histogram.merge(local);
-        if (same) self_histogram_->merge(own);
+        if (want_histogram) context.histogram.merge(*local);
+        if (same) self_histogram_->merge(*own);
         for (int r = 0; r < static_cast<int>(band.size()); ++r)
             found_.band_minimum[tile.core_row_begin + r] =
                 std::min(found_.band_minimum[tile.core_row_begin + r], band[r]);
