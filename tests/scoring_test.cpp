@@ -66,7 +66,9 @@ TEST_CASE("the fast scores match the reference for each measure and each term al
     for (const auto& [name, f] : measures)
         for (const auto& terms : term_sets) {
             INFO(name << " angles " << terms[0] << " positions " << terms[1] << " velocities " << terms[2]);
-            CHECK(relative_error(a, b, metric_with(f, terms[0], terms[1], terms[2]), 3, 2) < 1e-4);
+            // 1e-4 is the promise; the fast path's own error is about 1e-6, so 1e-5 also catches a
+            // lost refinement step of its square roots and reciprocals (estimates to 6e-5).
+            CHECK(relative_error(a, b, metric_with(f, terms[0], terms[1], terms[2]), 3, 2) < 1e-5);
         }
 }
 
@@ -77,9 +79,9 @@ TEST_CASE("the fast scores match the reference on a 120 fps clip scored at 30 fp
     m.positions.weights = {{"LeftWrist", 2}};
     const auto c = motion::load_bvh(test_data::file("cmu/131_01.bvh"));
     const auto d = motion::load_bvh(test_data::file("cmu/131_03.bvh"));
-    CHECK(relative_error(c, d, m, 7, 5) < 1e-4);
+    CHECK(relative_error(c, d, m, 7, 5) < 1e-5);
     const auto e = bandai("normal_001");
-    CHECK(relative_error(e, e, metric_with({motion::measure_kind::abs}, true, true, true), 1, 1) < 1e-4);
+    CHECK(relative_error(e, e, metric_with({motion::measure_kind::abs}, true, true, true), 1, 1) < 1e-5);
 }
 
 TEST_CASE("the fast scores match the reference on clips going opposite ways, yaws near half a turn",
