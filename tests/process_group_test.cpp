@@ -80,10 +80,30 @@ TEST_CASE("deal_by_cost cuts contiguous runs of about equal cost", "[group]") {
     }
 }
 
+TEST_CASE("the kernel's tiles fill whole blocks and span three alignment windows, at most 512 frames",
+          "[group]") {
+    const std::vector<motion::pair_extent> one{{2000, 2000, false}};
+    const motion::scoring_options halo_one{.halo = 1};
+    CHECK(motion::tile_layout(one, halo_one, 4).tile_size() == 62);    // 0.3 s at 30 fps: 9 frames
+    CHECK(motion::tile_layout(one, halo_one, 18).tile_size() == 126);  // 0.31 s at 120 fps: 37 frames
+    CHECK(motion::tile_layout(one, {}, 18).tile_size() == 128);
+    CHECK(motion::tile_layout(one, halo_one, 5000).tile_size() == 510);
+    // Features' layout: that of their extents with their window.
+    motion::metric m = motion::default_metric();
+    m.fps = 120;
+    m.window_seconds = 0.31;
+    const auto a = motion::make_features(motion::load_bvh(test_data::file("cmu/131_02.bvh")), m);
+    REQUIRE(a.window_half == 18);
+    const std::vector<motion::clip_pair> pairs{{&a, &a}};
+    const motion::tile_layout real(pairs, halo_one);
+    CHECK(real.tile_size() == 126);
+    CHECK(real.count() == motion::tile_layout({{a.frames, a.frames, false}}, halo_one, 18).count());
+}
+
 TEST_CASE("tile_layout numbers the tiles score_tiles visits, and a range scores only those", "[group]") {
     const std::vector<motion::pair_extent> extents{{130, 130, true}, {130, 70, false}, {1, 5, false}};
     const motion::scoring_options options{.halo = 1, .mirror = true};
-    const motion::tile_layout layout(extents, options);
+    const motion::tile_layout layout(extents, options, 4);
     // Every frame pair of a cross pair once; of a mirrored self pair, every pair with i's tile on or
     // before j's once.
     std::map<std::size_t, std::set<std::pair<int, int>>> covered;

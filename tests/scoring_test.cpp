@@ -67,7 +67,8 @@ TEST_CASE("the fast scores match the reference for each measure and each term al
         for (const auto& terms : term_sets) {
             INFO(name << " angles " << terms[0] << " positions " << terms[1] << " velocities " << terms[2]);
             // 1e-4 is the promise; the fast path's own error is about 1e-6, so 1e-5 also catches a
-            // lost refinement step of its square roots and reciprocals (estimates to 6e-5).
+            // lost refinement step of its square roots and reciprocals (AVX-512's estimates are
+            // good to 6e-5; without a step the scores here were off by 1.4e-5 to 2.7e-5).
             CHECK(relative_error(a, b, metric_with(f, terms[0], terms[1], terms[2]), 3, 2) < 1e-5);
         }
 }

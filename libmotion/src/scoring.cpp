@@ -40,11 +40,14 @@ using block = Eigen::Array<float, block_width, 1>;
 
 /// A tile core whose scored width, halo included, is a whole number of blocks: a halo of 1 on a
 /// 64-frame core would leave a block for 2 columns in every row, its alignment solved pair by pair.
-/// At least three windows wide: a tile's cross products reach a window's half past it on every
-/// side, which on a 64-frame tile more than doubled them for a 0.31 s window at 120 fps.
+/// At least three windows wide, up to 512 frames: a tile's cross products reach a window's half
+/// past it on every side, which on a 64-frame tile more than doubled them for a 0.31 s window at
+/// 120 fps; the cap bounds a worker's buffers (a few MiB) for the longest windows.
 int fitting_tile_size(int halo, int window_half) {
+    constexpr int widest_for_windows = 512;
+    const int wanted = std::min(3 * (2 * window_half + 1), widest_for_windows);
     int width = tile_width;
-    while (width - 2 * halo < width / 2 || width < 3 * (2 * window_half + 1)) width += tile_width;
+    while (width - 2 * halo < width / 2 || width < wanted) width += tile_width;
     return width - 2 * halo;
 }
 
@@ -116,9 +119,9 @@ inline block fast_sqrt(const block& x) {
     block out;
     for (int k = 0; k < block_width; k += 16) {
         const __m512 value = _mm512_loadu_ps(x.data() + k);
-        // From the least normal float up, so 0 (and denormals) give a finite estimate, times 0.
+        // From the least denormal up, so that 0 gives a finite estimate, times 0.
         const __m512 estimate =
-            _mm512_rsqrt14_ps(_mm512_max_ps(value, _mm512_set1_ps(std::numeric_limits<float>::min())));
+            _mm512_rsqrt14_ps(_mm512_max_ps(value, _mm512_set1_ps(std::numeric_limits<float>::denorm_min())));
         const __m512 root = _mm512_mul_ps(value, estimate);
         const __m512 half_estimate = _mm512_mul_ps(estimate, _mm512_set1_ps(0.5f));
         const __m512 residual = _mm512_fnmadd_ps(root, half_estimate, _mm512_set1_ps(0.5f));
@@ -205,7 +208,7 @@ inline block exp2_block(const block& t) {
 #else
         const packet whole = simd::pfloor(simd::padd(exponent, simd::pset1<packet>(0.5f)));
 #endif
-        const packet x = simd::psub(exponent, whole);  // in [-0.5, 0.5)
+        const packet x = simd::psub(exponent, whole);  // in [-0.5, 0.5]
         packet p = simd::pset1<packet>(1.535336188319500e-4f);
         for (const float c : {1.339887440266574e-3f, 9.618437357674640e-3f, 5.550332471162809e-2f,
                               2.402264791363012e-1f, 6.931472028550421e-1f})
@@ -298,8 +301,8 @@ void with_measure_kind(const measure& f, Body&& body) {
 }
 
 /// The squared chord |q - q'|^2 between unit quaternions, with q' on q's side (the nearer of q'
-/// and -q'). The angle between them, 2 acos(|q . q'|), is 4 asin(chord / 2): accurate for small
-/// angles, where the acos form loses half its digits in float.
+/// and -q'). The angle between them, 2 acos(|q . q'|), is 4 asin(sqrt(squared chord) / 2):
+/// accurate for small angles, where the acos form loses half its digits in float.
 template <class W, class X, class Y, class Z>
 inline block nearer_chord(float aw, float ax, float ay, float az, const Eigen::ArrayBase<W>& bw,
                           const Eigen::ArrayBase<X>& bx, const Eigen::ArrayBase<Y>& by,
@@ -327,8 +330,9 @@ inline block angle_over_root_chord(const block& c) {
     return p;
 }
 
-/// The angle 4 asin(sqrt(chord) / 2) of a nearer squared chord, in [0, 2] (the two chords sum to
-/// 4): within asin's domain without a clamp.
+/// The angle 4 asin(sqrt(chord) / 2) of a nearer squared chord between unit quaternions: the
+/// squared chords to q' and -q' sum to 4, so the nearer is at most 2 and sqrt(chord) / 2 at most
+/// 0.71, within asin's domain without a clamp.
 inline block chord_angle(const block& chord) {
     // Rotations over 120 degrees (chord > 1) are rare: their branch only where a lane has one.
     if (!any_lane_above(chord, 1.0f)) return fast_sqrt(chord) * angle_over_root_chord(chord);
@@ -453,7 +457,8 @@ class tile_kernel {
         // B's factor, [x z] by coordinate, frames along the rows, padded with zeros to whole blocks.
         const int padded = (cols + block_width - 1) / block_width * block_width;
         b_factor_.resize(2 * points, padded);
-        b_factor_.rightCols(padded - cols).setZero();  // only the padding: the rest is copied over
+        // The padding's products are dropped; zeros keep stray NaNs or denormals out of them.
+        b_factor_.rightCols(padded - cols).setZero();
         b_factor_.topLeftCorner(points, cols) = (b_.centred_x.middleRows(col0_, cols) * root_w).transpose();
         b_factor_.bottomLeftCorner(points, cols) =
             (b_.centred_z.middleRows(col0_, cols) * root_w).transpose();
@@ -626,7 +631,7 @@ class tile_kernel {
             for_each_row<rows>([&](int r) {
                 // T p_B - p_A, A's value last in each operation: the compiler then takes it from
                 // memory inside the instruction (an embedded broadcast) instead of a broadcast of
-                // its own, and the translation joins it before the turn's multiply-adds.
+                // its own; for positions the translation joins it before the turn's multiply-adds.
                 const row_alignment& al = align[r];
                 block dx, dz;
                 if constexpr (moved) {

@@ -40,7 +40,9 @@ search_layout layout_of(const std::vector<int>& frames) {
         for (std::size_t b = a + 1; b < frames.size(); ++b) others.push_back({frames[a], frames[b], false});
     }
     const motion::scoring_options options{.halo = 1, .mirror = true};
-    return {motion::tile_layout(selves, options), motion::tile_layout(others, options)};
+    const int window_half = motion::default_metric().window_half(30);  // the 30 fps sets'
+    return {motion::tile_layout(selves, options, window_half),
+            motion::tile_layout(others, options, window_half)};
 }
 
 /// What dealing a batch's tiles to `ranks` gives: per rank its cost and the clip pairs it touches.

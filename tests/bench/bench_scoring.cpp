@@ -107,12 +107,13 @@ double fma_peak() {
 /// (sum w (x x' + z z') and sum w (x z' - z x'), two multiply-adds each), their prefix sums along
 /// the diagonals with the centroids' part 10, the window sums 4, the closed-form solve 30. F's own
 /// work per value: none for square and abs, an exp and a reciprocal for sigmoid (~25), a log and
-/// an exp for power (~45); all but square take a square root of each point's squared distance.
-/// Work a tile repeats (the products of its halo, the padding of its last block) is not counted.
+/// an exp for power (~45); abs and sigmoid take a square root of each point's squared distance
+/// (square and power F work on the squared distance). Work a tile repeats (the products of the
+/// window's reach past it, the padding of its last block) is not counted.
 double flops_per_pair(const motion::frame_features& f, motion::measure_kind kind) {
     using motion::measure_kind;
     const double f_work = kind == measure_kind::sigmoid ? 25 : kind == measure_kind::power ? 45 : 0;
-    const double root = kind == measure_kind::square ? 0 : 1;
+    const double root = kind == measure_kind::square || kind == measure_kind::power ? 0 : 1;
     const double joint = 27;
     const auto count = [](const auto& v) { return static_cast<double>(v.size()); };
     const bool pelvis = f.pelvis_weight > 0;

@@ -127,9 +127,10 @@ elif CASE == "faults":
                                  (1, ["sh", "-c", 'ulimit -v 80000; exec "$0" "$@"'] + graph + everything)]),
                  None, "rank 1: out of memory")
     # A rank killed while the others score (one second of processor time, then SIGKILL). Power F,
-    # the slowest measure, so that each rank's share takes seconds (square F's takes under one).
+    # the slowest measure, at 60 fps (four times the pairs), so that each rank's share takes about
+    # eight seconds (the default metric's takes under one).
     slow = WORK / "power_metric.json"
-    slow.write_text('{"measure": {"kind": "power", "n": 0.3}}')
+    slow.write_text('{"fps": 60, "measure": {"kind": "power", "n": 0.3}}')
     slow_graph = graph + everything + ["--metric", str(slow)]
     p = run(None, mpmd=[(1, slow_graph), (1, ["sh", "-c", 'ulimit -t 1; exec "$0" "$@"'] + slow_graph)])
     check(p.returncode != 0, f"a rank killed: non-zero exit (got {p.returncode})")

@@ -22,7 +22,8 @@ struct weighted_points {
     track_matrix x, y, z;
 };
 
-/// Joints of the angles term with a non-zero weight, and their local rotations (w, x, y, z).
+/// Joints of the angles term with a non-zero weight, and their local rotations (w, x, y, z): unit
+/// quaternions with w >= 0 (the kernel's angle relies on both).
 struct weighted_rotations {
     std::vector<int> joints;
     std::vector<float> weights;
@@ -61,7 +62,7 @@ struct frame_features {
     weighted_points velocities;
     weighted_rotations local_rotations;  ///< every joint of the angles term but the pelvis
     float pelvis_weight = 0;             ///< the pelvis' weight in the angles term (coefficient folded in)
-    track_matrix pelvis_rotation;        ///< 4 x frames: the pelvis' world rotation (w, x, y, z)
+    track_matrix pelvis_rotation;        ///< 4 x frames: the pelvis' world rotation, a unit quaternion
 };
 
 /// Prepares a clip for scoring with `m`. Throws input_error when the metric names a joint the

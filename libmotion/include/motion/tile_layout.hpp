@@ -26,10 +26,11 @@ struct tile_place {
 /// The tiles of a list of clip pairs as score_tiles numbers them: pair by pair, row by row.
 class tile_layout {
   public:
-    /// Uses the tile size and halo of `options` (its tile range is ignored); the kernel's choice
-    /// of size also depends on the features' window_half.
-    tile_layout(std::vector<pair_extent> pairs, const scoring_options& options, int window_half = 0);
-    /// The layout of the pairs score_tiles would score.
+    /// Uses the tile size and halo of `options` (its tile range is ignored). The kernel's choice
+    /// of size also depends on the alignment window: `window_half` is the features'
+    /// frame_features::window_half, in frames (the same for all pairs).
+    tile_layout(std::vector<pair_extent> pairs, const scoring_options& options, int window_half);
+    /// The layout of the pairs score_tiles would score (the window of the first pair's features).
     tile_layout(std::span<const clip_pair> pairs, const scoring_options& options);
 
     std::size_t count() const { return first_tile_.back(); }
