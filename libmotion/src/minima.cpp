@@ -14,8 +14,8 @@ std::vector<grid_minimum> local_minima(const score_tile& tile, int radius) {
     const int first_row = std::max(tile.row_begin, tile.core_row_begin - radius);
     const int last_row = std::min(tile.row_end - 1, tile.core_row_end - 1 + radius);
     // Row r's window minimum at each core column.
-    // Buffers left uninitialized: every value is written before it is read (zeroing them took
-    // a fifth of the search's time on small tiles).
+    // Buffers left uninitialized: every value is written before it is read, and a search runs
+    // for every tile.
     const auto across =
         std::make_unique_for_overwrite<float[]>(static_cast<std::size_t>(last_row - first_row + 1) * cols);
     for (int r = first_row; r <= last_row; ++r) {

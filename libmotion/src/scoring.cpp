@@ -42,7 +42,7 @@ using block = Eigen::Array<float, block_width, 1>;
 /// 64-frame core would leave a block for 2 columns in every row, its alignment solved pair by pair.
 /// At least three windows wide, up to 512 frames: a tile's cross products reach a window's half
 /// past it on every side, which on a 64-frame tile more than doubled them for a 0.31 s window at
-/// 120 fps; the cap bounds a worker's buffers (a few MiB) for the longest windows.
+/// 120 fps. The cap keeps a tile's scores to a MiB; the window's reach past it is paid anyway.
 int fitting_tile_size(int halo, int window_half) {
     constexpr int widest_for_windows = 512;
     const int wanted = std::min(3 * (2 * window_half + 1), widest_for_windows);

@@ -188,7 +188,8 @@ class pair_direction {
                 if (leaves_last(m.i)) last.push_back(candidate);
             }
         }
-        // 40 KiB each: made only where wanted (zeroing both for every tile cost 5 % of a build).
+        // 40 KiB each: made only where wanted (zeroing both for every tile was a build's largest
+        // memset).
         std::optional<score_histogram> local, own;
         if (want_histogram) local.emplace();
         if (same) own.emplace();
