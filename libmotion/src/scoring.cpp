@@ -166,10 +166,15 @@ inline block where_non_negative(const block& condition, const block& when, const
     return out;
 }
 
-/// The Cephes asinf polynomial: asin(x) = x (1 + z P(z)) with z = x^2, for x in [0, 0.5].
+/// The Cephes asinf polynomial P, asin(x) = x (1 + z P(z)) with z = x^2 for x in [0, 0.5]: its
+/// coefficients from z^4 down to z^0.
+constexpr std::array<float, 5> asin_coefficients{4.2163199048e-2f, 2.4181311049e-2f, 4.5470025998e-2f,
+                                                 7.4953002686e-2f, 1.6666752422e-1f};
+
 inline block asin_polynomial(const block& z) {
-    return (((4.2163199048e-2f * z + 2.4181311049e-2f) * z + 4.5470025998e-2f) * z + 7.4953002686e-2f) * z +
-           1.6666752422e-1f;
+    block p = block::Constant(asin_coefficients[0]);
+    for (std::size_t k = 1; k < asin_coefficients.size(); ++k) p = p * z + asin_coefficients[k];
+    return p;
 }
 
 /// asin for arguments in [0, 1], vectorized (relative error ~1e-7).
@@ -323,11 +328,14 @@ inline block nearer_chord(float aw, float ax, float ay, float az, const Eigen::A
 /// degrees): the Cephes asinf polynomial, asin(x) = x (1 + z P(z)) with x = sqrt(chord) / 2 and
 /// z = chord / 4, its factors folded into the coefficients (powers of 2: exactly).
 inline block angle_over_root_chord(const block& c) {
-    block p = block::Constant(4.2163199048e-2f / 512);
-    for (const float k :
-         {2.4181311049e-2f / 128, 4.5470025998e-2f / 32, 7.4953002686e-2f / 8, 1.6666752422e-1f / 2, 2.0f})
-        p = p * c + k;
-    return p;
+    // (chord / 2) P(chord / 4) + 2: the coefficient of z^k becomes that of chord^(k + 1) over 2 4^k.
+    float scale = 512;  // 2 4^4
+    block p = block::Constant(asin_coefficients[0] / scale);
+    for (std::size_t k = 1; k < asin_coefficients.size(); ++k) {
+        scale /= 4;
+        p = p * c + asin_coefficients[k] / scale;
+    }
+    return p * c + 2.0f;
 }
 
 /// The angle 4 asin(sqrt(chord) / 2) of a nearer squared chord between unit quaternions: the
