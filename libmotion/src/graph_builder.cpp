@@ -267,20 +267,6 @@ std::vector<bool> reachable(const motion_graph& g, const std::vector<bool>& star
     return seen;
 }
 
-/// The node of `clip` at or before `frame` (after = false), or at or after it (after = true): the
-/// node a new node at `frame` is reached from, or reaches.
-int node_beside(const motion_graph& g, int clip, int frame, bool after) {
-    const auto key = graph_node{clip, frame};
-    const auto less = [](const graph_node& x, const graph_node& y) {
-        return std::tie(x.clip, x.frame) < std::tie(y.clip, y.frame);
-    };
-    if (after)
-        return static_cast<int>(std::lower_bound(g.nodes.begin(), g.nodes.end(), key, less) -
-                                g.nodes.begin());
-    return static_cast<int>(std::upper_bound(g.nodes.begin(), g.nodes.end(), key, less) - g.nodes.begin()) -
-           1;
-}
-
 /// The graph of the transitions chosen so far, without curves (only its shape matters here), and
 /// its strongly connected components with clip frames, largest first (ties to the component with
 /// the lowest node, as in prune_graph).
@@ -310,6 +296,7 @@ struct graph_shape {
         std::sort(by_size.begin(), by_size.end(), [&](int x, int y) {
             return std::tie(frames[y], lowest[x]) < std::tie(frames[x], lowest[y]);
         });
+        count_nodes_below();
     }
 
     /// A flag per node: in `component`.
@@ -318,14 +305,38 @@ struct graph_shape {
         for (std::size_t n = 0; n < graph.nodes.size(); ++n) in[n] = components.of_node[n] == component;
         return in;
     }
-    /// Whether a new node at `frame` of `clip` would be reached from a node flagged in `from`.
+    /// Whether a new node at `frame` of `clip` would be reached from a node flagged in `from`:
+    /// the node at or before it.
     bool reached_from(const std::vector<bool>& from, int clip, int frame) const {
-        return from[node_beside(graph, clip, frame, false)];
+        return from[nodes_below(clip, frame + 1) - 1];
     }
-    /// Whether a new node at `frame` of `clip` would reach a node flagged in `to`.
+    /// Whether a new node at `frame` of `clip` would reach a node flagged in `to`: the node at or
+    /// after it.
     bool reaches(const std::vector<bool>& to, int clip, int frame) const {
-        return to[node_beside(graph, clip, frame, true)];
+        return to[nodes_below(clip, frame)];
     }
+
+  private:
+    /// How many nodes come before (clip, frame) in the graph's order, for frames 0 to the clip's
+    /// frames + 1: a look-up, since the islands' joins ask for every candidate on every pass
+    /// (a binary search over the nodes was a quarter of the build after scoring).
+    int nodes_below(int clip, int frame) const { return nodes_below_[first_entry_[clip] + frame]; }
+
+    void count_nodes_below() {
+        std::size_t n = 0;
+        for (std::size_t c = 0; c < graph.clips.size(); ++c) {
+            first_entry_.push_back(nodes_below_.size());
+            for (int frame = 0; frame <= graph.clips[c].frames + 1; ++frame) {
+                while (n < graph.nodes.size() && std::tie(graph.nodes[n].clip, graph.nodes[n].frame) <
+                                                     std::tuple(static_cast<int>(c), frame))
+                    ++n;
+                nodes_below_.push_back(static_cast<int>(n));
+            }
+        }
+    }
+
+    std::vector<std::size_t> first_entry_;  // per clip, where its frames start in nodes_below_
+    std::vector<int> nodes_below_;
 };
 
 /// A bridge or regular candidate with how far above its threshold it may be merged.
@@ -338,14 +349,10 @@ struct merge_candidate {
 /// largest, one at a time, with up to `per_island` transitions each way, each at another clip of
 /// the island, the lowest scores first: regular candidates where the spacing lets them in, else
 /// bridges (they join unlike motion, so their ratios to thresholds of unlike clips compare less
-/// well than their scores). Tells whether it joined any.
+/// well than their scores). `by_score`: the candidates, lowest score first. Tells whether it
+/// joined any.
 bool join_islands(transition_selection& selection, const std::vector<graph_clip>& clips,
-                  const std::vector<merge_candidate>& candidates, int per_island) {
-    std::vector<const merge_candidate*> by_score;
-    for (const auto& m : candidates) by_score.push_back(&m);
-    std::stable_sort(by_score.begin(), by_score.end(), [](const auto* x, const auto* y) {
-        return x->candidate->candidate.score < y->candidate->candidate.score;
-    });
+                  const std::vector<const merge_candidate*>& by_score, int per_island) {
     bool joined_any = false;
     for (;;) {
         const graph_shape shape(clips, selection.chosen());
@@ -602,8 +609,13 @@ std::optional<graph_build_result> build_motion_graph(std::span<const frame_featu
     for (const auto& b : bridges) merges.push_back({&b, settings.bridge_limit});
     std::stable_sort(merges.begin(), merges.end(),
                      [](const auto& x, const auto& y) { return x.candidate->ratio < y.candidate->ratio; });
+    std::vector<const merge_candidate*> merges_by_score;
+    for (const auto& m : merges) merges_by_score.push_back(&m);
+    std::stable_sort(merges_by_score.begin(), merges_by_score.end(), [](const auto* x, const auto* y) {
+        return x->candidate->candidate.score < y->candidate->candidate.score;
+    });
     for (int pass = 0; pass < 8; ++pass) {
-        const bool joined = join_islands(selection, clips, merges, settings.bridges_per_island);
+        const bool joined = join_islands(selection, clips, merges_by_score, settings.bridges_per_island);
         if (!extend_coverage(selection, clips, merges, std::max(spacing_frames, 1)) && !joined) break;
     }
 
