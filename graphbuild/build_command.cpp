@@ -196,7 +196,7 @@ void add_build_command(CLI::App& app) {
             motion::refuse_clobbering(inputs, {opts->out, opts->dot});
             if (!opts->heatmaps.empty()) motion::refuse_clobbering(inputs, {opts->heatmaps});
             metric = metric_from_option(opts->metric);
-            clips = load_clips(files);
+            clips = load_clips(files, settings.threads);
         });
         progress_reporter progress(group.size() > 1 ? "scoring rank 0's share" : "scoring", quiet);
         std::optional<motion::graph_build_result> shared_build;

@@ -167,7 +167,7 @@ void add_distances_command(CLI::App& app) {
             inputs.emplace_back(opts->metric);
             motion::refuse_clobbering(inputs, {opts->csv, opts->png, opts->svg});
             const motion::metric m = metric_from_option(opts->metric);
-            for (const auto& c : load_clips(files)) {
+            for (const auto& c : load_clips(files, opts->threads)) {
                 features.push_back(motion::make_features(c, m));
                 names.push_back(c.name);
             }

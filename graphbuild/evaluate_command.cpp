@@ -54,7 +54,7 @@ void add_evaluate_command(CLI::App& app) {
         const motion::quality_measures measured = motion::measure_quality(walk);
         std::optional<motion::quality_measures> reference;
         if (!opts->reference.empty()) {
-            std::vector<motion::clip> clips = load_clips(clip_files(opts->reference));
+            std::vector<motion::clip> clips = load_clips(clip_files(opts->reference), 0);
             reference = motion::measure_quality(clips);
         }
         std::optional<double> blended;

@@ -54,19 +54,16 @@ std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& in
     return files;
 }
 
-std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files) {
-    std::vector<motion::clip> clips;
+std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files, int threads) {
     std::map<std::string, std::string> named;
     for (const auto& file : files) {
-        clips.push_back(motion::load_bvh(file));
-        clips.back().source = file.string();
-        const auto [at, fresh] = named.emplace(clips.back().name, file.string());
+        const auto [at, fresh] = named.emplace(file.stem().string(), file.string());
         if (!fresh)
             throw motion::input_error(file.string(),
                                       "has the base name of " + at->second +
                                           "; clips are known by their base names, so rename one");
     }
-    return clips;
+    return motion::load_bvh_files(files, threads);
 }
 
 int start_clip_index(const motion::motion_graph& graph, const std::string& name) {

@@ -16,9 +16,9 @@ namespace graphbuild {
 /// .bvh files, a list that cannot be read, or no files at all.
 std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& inputs);
 
-/// Reads the clips, each with its source path. Clips are known by their base names, so two
-/// files of one base name are an error that names both.
-std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files);
+/// Reads the clips, each with its source path, on `threads` threads (0: all cores). Clips are
+/// known by their base names, so two files of one base name are an error that names both.
+std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files, int threads);
 
 /// The index of the graph's clip named `name`, for --start-clip; throws CLI::ValidationError
 /// naming that option when the graph has none of that name.

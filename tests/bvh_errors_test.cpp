@@ -1,6 +1,8 @@
 // Malformed BVH text: every case gets an input_error with the exact location and message.
 
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
 #include <motion/bvh.hpp>
 #include <motion/input_error.hpp>
 
@@ -165,4 +167,40 @@ TEST_CASE("every kept fuzzing input parses or gets an input_error", "[bvh][error
         }
     }
     CHECK(inputs > 0);
+}
+
+TEST_CASE("files read on several threads give their clips in order and the first bad file's error",
+          "[bvh][errors]") {
+    const auto files = test_data::all_bvh_files();
+    REQUIRE(files.size() > 8);
+    const auto clips = motion::load_bvh_files(files, 3);
+    REQUIRE(clips.size() == files.size());
+    for (std::size_t n = 0; n < files.size(); ++n) {
+        const motion::clip alone = motion::load_bvh(files[n]);
+        CHECK(clips[n].source == alone.source);
+        CHECK(clips[n].name == alone.name);
+        CHECK(clips[n].translations == alone.translations);
+        CHECK(std::equal(clips[n].rotations.begin(), clips[n].rotations.end(), alone.rotations.begin(),
+                         alone.rotations.end(),
+                         [](const auto& x, const auto& y) { return x.coeffs() == y.coeffs(); }));
+    }
+    // The first bad file is slow to fail (its error is at its end) and the second fails at once:
+    // "the first error thrown" would be the second's on two threads.
+    const auto slow = std::filesystem::temp_directory_path() / "motion_load_files_test_slow.bvh";
+    {
+        std::ofstream out(slow, std::ios::binary);
+        out << test_data::read_text(test_data::file("cmu/01_01.bvh")) << " 1\n";
+    }
+    std::vector<std::filesystem::path> bad{slow, "/nonexistent/second.bvh"};
+    bad.insert(bad.end(), files.begin(), files.begin() + 4);
+    for (const int threads : {1, 2, 4}) {
+        INFO(threads << " threads");
+        try {
+            motion::load_bvh_files(bad, threads);
+            FAIL("no error");
+        } catch (const motion::input_error& e) {
+            CHECK(std::string(e.what()).starts_with(slow.string() + ":"));
+        }
+    }
+    std::filesystem::remove(slow);
 }

@@ -6,6 +6,7 @@
 #include <motion/files.hpp>
 #include <motion/input_error.hpp>
 #include <motion/limits.hpp>
+#include <motion/parallel.hpp>
 #include <numbers>
 #include <ostream>
 #include <sstream>
@@ -437,6 +438,12 @@ clip load_bvh(const std::filesystem::path& path) {
     clip c = parse_bvh(read_text_file(path), path.string());
     c.name = path.stem().string();
     return c;
+}
+
+std::vector<clip> load_bvh_files(std::span<const std::filesystem::path> files, int threads) {
+    std::vector<clip> clips(files.size());
+    parallel_for_lowest_error(files.size(), threads, [&](std::size_t n) { clips[n] = load_bvh(files[n]); });
+    return clips;
 }
 
 void write_bvh(const clip& c, std::ostream& out) {

@@ -31,6 +31,9 @@ std::string read_text_file(const std::filesystem::path& path) {
     // instead of filling memory.
     const std::uint64_t limit = process_input_limits().max_file_bytes;
     std::string text;
+    // The whole file at once where its size is known: growing by pieces copied it over and over.
+    if (const auto size = std::filesystem::file_size(path, error); !error)
+        text.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(size, limit) + 1));
     std::array<char, 1 << 16> piece;
     while (in) {
         in.read(piece.data(), piece.size());

@@ -1092,8 +1092,8 @@ std::vector<fit_result> fit_metric_in_rounds(const std::vector<clip>& clips, con
     options.validate();
     const auto features_under = [&](const metric& m) {
         std::vector<frame_features> features(clips.size());
-        parallel_for(clips.size(), options.threads,
-                     [&](std::size_t k) { features[k] = make_features(clips[k], m); });
+        parallel_for_lowest_error(clips.size(), options.threads,
+                                  [&](std::size_t k) { features[k] = make_features(clips[k], m); });
         return features;
     };
     const std::vector<frame_features> features = features_under(base);

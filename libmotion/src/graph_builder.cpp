@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <map>
 #include <motion/graph_builder.hpp>
@@ -695,17 +694,8 @@ std::optional<graph_build_result> build_motion_graph(std::span<const clip> clips
                     "its skeleton differs from " +
                         (clips.front().source.empty() ? clips.front().name : clips.front().source) +
                         "'s; a motion graph needs clips of one skeleton");
-        // Every clip's error is kept, so the one reported is the first clip's whatever the threads.
-        std::vector<std::exception_ptr> failures(clips.size());
-        parallel_for(clips.size(), settings.threads, [&](std::size_t n) {
-            try {
-                features[n] = make_features(clips[n], m);
-            } catch (...) {
-                failures[n] = std::current_exception();
-            }
-        });
-        for (const auto& failure : failures)
-            if (failure) std::rethrow_exception(failure);
+        parallel_for_lowest_error(clips.size(), settings.threads,
+                                  [&](std::size_t n) { features[n] = make_features(clips[n], m); });
     });
     std::optional<graph_build_result> result = build_motion_graph(features, settings, group, progress);
     if (result)

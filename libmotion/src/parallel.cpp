@@ -23,6 +23,19 @@ void parallel_for(std::size_t count, int threads, const std::function<void(std::
     parallel_for_workers(count, threads, [&](int, std::size_t n) { work(n); });
 }
 
+void parallel_for_lowest_error(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
+    std::vector<std::exception_ptr> failures(count);
+    parallel_for(count, threads, [&](std::size_t n) {
+        try {
+            work(n);
+        } catch (...) {
+            failures[n] = std::current_exception();
+        }
+    });
+    for (const auto& failure : failures)
+        if (failure) std::rethrow_exception(failure);
+}
+
 void parallel_for_workers(std::size_t count, int threads, const std::function<void(int, std::size_t)>& work) {
     const int pool_size = worker_count(count, threads);
     std::atomic<std::size_t> next{0};

@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <iosfwd>
 #include <motion/clip.hpp>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace motion {
 
@@ -19,6 +21,10 @@ clip parse_bvh(std::string_view text, std::string name);
 /// Reads a BVH file; the clip's name is the file's stem and its source the path.
 /// Throws input_error if it cannot be read or does not parse.
 clip load_bvh(const std::filesystem::path& path);
+
+/// load_bvh for each file, on thread_count(threads) threads, in the files' order. Throws the
+/// first failing file's input_error in that order, whatever the threads.
+std::vector<clip> load_bvh_files(std::span<const std::filesystem::path> files, int threads);
 
 /// Writes a clip as BVH with each joint's own channels, angles decomposed in its own order.
 void write_bvh(const clip& c, std::ostream& out);

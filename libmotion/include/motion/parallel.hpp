@@ -14,6 +14,11 @@ int thread_count(int threads);
 /// among them), in no fixed order. The first exception thrown stops the rest and is rethrown here.
 void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work);
 
+/// parallel_for that runs every piece even when some throw, then rethrows the exception of the
+/// lowest n that threw: the error reported (say the first bad file of a list) does not depend on
+/// the threads or their timing.
+void parallel_for_lowest_error(std::size_t count, int threads, const std::function<void(std::size_t)>& work);
+
 /// How many workers parallel_for_workers runs for `count` pieces: at most thread_count(threads).
 int worker_count(std::size_t count, int threads);
 
