@@ -27,6 +27,7 @@ add_library(motion
   src/quality.cpp
   src/period.cpp
   src/resample.cpp
+  src/score_histogram.cpp
   src/scoring.cpp
   src/skeleton.cpp
   src/synthesis.cpp

@@ -20,6 +20,7 @@ add_executable(unit_tests
   perceptual_test.cpp
   reference_test.cpp
   resample_test.cpp
+  score_histogram_test.cpp
   scoring_test.cpp
   timewarp_test.cpp
   transitions_test.cpp
@@ -36,7 +37,8 @@ target_link_libraries(unit_tests PRIVATE test_main motion::motion walkgen graphb
 target_compile_definitions(unit_tests PRIVATE MOTION_DATA_DIR="${MOTION_DATA_DIR}"
                            MOTION_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus"
                            MOTION_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
-target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+# libmotion's own headers too, for the tests of its internal parts (score_histogram.hpp).
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${PROJECT_SOURCE_DIR}/libmotion/src)
 
 include(Catch)
 # A test whose name does not reach ctest whole (discovery splits names at ';') would match nothing

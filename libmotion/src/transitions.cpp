@@ -14,58 +14,12 @@
 #include <optional>
 
 #include "byte_stream.hpp"
+#include "score_histogram.hpp"
 
 namespace motion {
 namespace {
 
-/// Counts of scores in bins of 1/64 of a factor of two, from 2^-40 to 2^40 (and one for 0 and
-/// below): a bounded, order-free summary from which percentiles can be read.
-class score_histogram {
-  public:
-    static constexpr int bins_per_octave = 64;
-    static constexpr int lowest_octave = -40, octaves = 80;
-    static constexpr int bins = 1 + octaves * bins_per_octave;
-
-    void add(float score) { ++counts_[bin(score)]; }
-    void merge(const score_histogram& other) {
-        for (int b = 0; b < bins; ++b) counts_[b] += other.counts_[b];
-    }
-    /// The bins that hold scores, for another rank's merge().
-    void save(byte_writer& out) const {
-        std::vector<std::uint64_t> used;  // bin, count, bin, count, ...
-        for (int b = 0; b < bins; ++b)
-            if (counts_[b] > 0) used.insert(used.end(), {static_cast<std::uint64_t>(b), counts_[b]});
-        out.values(std::span<const std::uint64_t>(used));
-    }
-    void merge(byte_reader& in) {
-        const auto used = in.values<std::uint64_t>();
-        for (std::size_t k = 0; k + 1 < used.size(); k += 2) counts_.at(used[k]) += used[k + 1];
-    }
-    /// The upper edge of the bin in which `percent` of all counted scores is reached.
-    double percentile(double percent) const {
-        std::uint64_t total = 0;
-        for (const auto c : counts_) total += c;
-        const double wanted = percent / 100.0 * static_cast<double>(total);
-        std::uint64_t seen = 0;
-        for (int b = 0; b < bins; ++b) {
-            seen += counts_[b];
-            if (static_cast<double>(seen) >= wanted && seen > 0) return upper_edge(b);
-        }
-        return upper_edge(bins - 1);
-    }
-
-  private:
-    static int bin(float score) {
-        if (!(score > 0)) return 0;
-        const double position = (std::log2(static_cast<double>(score)) - lowest_octave) * bins_per_octave;
-        return std::clamp(static_cast<int>(std::floor(position)) + 1, 1, bins - 1);
-    }
-    static double upper_edge(int b) {
-        return b == 0 ? 0.0 : std::exp2(lowest_octave + static_cast<double>(b) / bins_per_octave);
-    }
-
-    std::array<std::uint64_t, bins> counts_{};
-};
+using detail::score_histogram;
 
 /// Whether (i, j) can be a transition from clip a (na frames) to clip b (nb frames) with blend
 /// windows of 2 half + 1 frames.
