@@ -26,22 +26,23 @@ std::string clip_name(const std::string& name_or_file) {
     return path.extension() == ".bvh" ? path.stem().string() : name_or_file;
 }
 
-/// The experiment's clips, in its order, from BVH files named like them.
+/// The experiment's clips, in its order, from BVH files named like them, read on `threads`
+/// threads (0: all cores).
 std::vector<motion::clip> experiment_clips(const motion::experiment& e, const std::vector<std::string>& files,
-                                           const std::string& source) {
+                                           const std::string& source, int threads) {
     std::map<std::string, std::string> by_name;
     for (const auto& file : files)
         if (const auto [at, fresh] = by_name.emplace(clip_name(file), file); !fresh)
             throw motion::input_error(file, "has the base name of " + at->second +
                                                 "; clips are known by their base names, so rename one");
-    std::vector<motion::clip> clips;
+    std::vector<std::filesystem::path> paths;
     for (const auto& name : e.clips) {
         const auto found = by_name.find(name);
         if (found == by_name.end())
             throw motion::input_error(source, "clip '" + name + "' is not among the --clips files");
-        clips.push_back(motion::load_bvh(found->second));
+        paths.emplace_back(found->second);
     }
-    return clips;
+    return motion::load_bvh_files(paths, threads);
 }
 
 json optional_number(double x) {
@@ -155,7 +156,7 @@ void add_simulate_command(CLI::App& app) {
         const motion::experiment plan = motion::load_experiment(opts->plan, true);
         const motion::metric hidden = motion::load_metric(opts->metric);
         std::vector<motion::frame_features> features;
-        for (const auto& c : experiment_clips(plan, opts->clips, opts->plan))
+        for (const auto& c : experiment_clips(plan, opts->clips, opts->plan, 0))
             features.push_back(motion::make_features(c, hidden));
         const auto votes =
             motion::simulate_votes(plan, motion::clip_distance_table(features), opts->noise, opts->seed);
@@ -229,7 +230,7 @@ void add_fit_command(CLI::App& app) {
             opts->objective == "votes" ? motion::fit_objective::votes : motion::fit_objective::table;
         const motion::experiment votes = motion::load_experiment(opts->votes);
         if (votes.trials.empty()) throw motion::input_error(opts->votes, "has no trials to fit");
-        const auto clips = experiment_clips(votes, opts->clips, opts->votes);
+        const auto clips = experiment_clips(votes, opts->clips, opts->votes, opts->threads);
         const motion::metric base = metric_from_option(opts->metric);
         const std::vector<motion::measure_kind> measures =
             opts->measure == "all"
@@ -299,7 +300,7 @@ void add_experiment_command(CLI::App& app) {
         inputs.insert(inputs.end(), opts->clips.begin(), opts->clips.end());
         motion::refuse_clobbering(inputs, {opts->out});
         const motion::experiment plan = motion::load_experiment(opts->plan, true);
-        const auto clips = experiment_clips(plan, opts->clips, opts->plan);
+        const auto clips = experiment_clips(plan, opts->clips, opts->plan, 0);
         motion::write_experiment_page(plan, opts->plan, clips, opts->out, opts->page);
         std::cerr << "experiment page written: open "
                   << (std::filesystem::path(opts->out) / "index.html").string() << " in a browser ("

@@ -47,7 +47,7 @@ void add_view_command(CLI::App& app) {
         inputs.insert(inputs.end(), {opts->graph, opts->log, opts->page.three_js});
         motion::refuse_clobbering(inputs, {opts->out});
         motion::viewer_contents contents;
-        for (const auto& file : files) contents.motions.push_back(motion::load_bvh(file));
+        contents.motions = motion::load_bvh_files(files, 0);
         if (!opts->graph.empty()) contents.graph = motion::load_graph_json(opts->graph).graph;
         if (!opts->log.empty()) {
             contents.log = motion::load_walk_log(opts->log);
