@@ -1,5 +1,8 @@
 // Malformed BVH text: every case gets an input_error with the exact location and message.
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -186,12 +189,17 @@ TEST_CASE("files read on several threads give their clips in order and the first
     }
     // The first bad file is slow to fail (its error is at its end) and the second fails at once:
     // "the first error thrown" would be the second's on two threads.
-    const auto slow = std::filesystem::temp_directory_path() / "motion_load_files_test_slow.bvh";
-    {
-        std::ofstream out(slow, std::ios::binary);
-        out << test_data::read_text(test_data::file("cmu/01_01.bvh")) << " 1\n";
-    }
-    std::vector<std::filesystem::path> bad{slow, "/nonexistent/second.bvh"};
+    const std::string text = test_data::read_text(test_data::file("cmu/01_01.bvh"));
+    const int frames = motion::parse_bvh(text, "01_01.bvh").frames;
+    const auto lines = std::count(text.begin(), text.end(), '\n');
+    REQUIRE(text.ends_with('\n'));
+    struct removed_at_exit {
+        std::filesystem::path path;
+        ~removed_at_exit() { std::filesystem::remove(path); }
+    } slow{std::filesystem::temp_directory_path() /
+           ("motion_load_files_test_" + std::to_string(getpid()) + ".bvh")};
+    std::ofstream(slow.path, std::ios::binary) << text << " 1\n";
+    std::vector<std::filesystem::path> bad{slow.path, "/nonexistent/second.bvh"};
     bad.insert(bad.end(), files.begin(), files.begin() + 4);
     for (const int threads : {1, 2, 4}) {
         INFO(threads << " threads");
@@ -199,8 +207,9 @@ TEST_CASE("files read on several threads give their clips in order and the first
             motion::load_bvh_files(bad, threads);
             FAIL("no error");
         } catch (const motion::input_error& e) {
-            CHECK(std::string(e.what()).starts_with(slow.string() + ":"));
+            CHECK(std::string(e.what()) == slow.path.string() + ":" + std::to_string(lines + 1) +
+                                               ":2: more frame lines than Frames: says (" +
+                                               std::to_string(frames) + "); expected end of file");
         }
     }
-    std::filesystem::remove(slow);
 }

@@ -1,6 +1,7 @@
 // Reading within bounds, and writing outputs that never clobber, never half-write and never
 // replace a device.
 
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -140,6 +141,20 @@ TEST_CASE("input files are read up to the limit on their size", "[files]") {
     CHECK(message == (folder / "big.txt").string() +
                          ": larger than 2 MiB, the limit on input files (--max-file-mb raises it)");
     CHECK(motion::read_text_file(folder / "big.txt").size() == 3u << 20);
+    // A regular file over the limit is refused unread (not read up to the limit: 512 MiB).
+    std::ofstream(folder / "sparse.bvh").close();
+    fs::resize_file(folder / "sparse.bvh", std::uintmax_t{1} << 40);
+    const auto peak_kib = [] {
+        rusage usage{};
+        getrusage(RUSAGE_SELF, &usage);
+        return usage.ru_maxrss;
+    };
+    const long peak_before = peak_kib();
+    CHECK(error_of([&] { motion::read_text_file(folder / "sparse.bvh"); }) ==
+          (folder / "sparse.bvh").string() +
+              ": larger than 512 MiB, the limit on input files (--max-file-mb raises it)");
+    CHECK(peak_kib() - peak_before < 64 << 10);
+    fs::remove(folder / "sparse.bvh");
     CHECK(error_of([&] { motion::read_text_file(folder); }) == folder.string() + ": is a folder, not a file");
 }
 

@@ -30,17 +30,23 @@ std::string read_text_file(const std::filesystem::path& path) {
     // Read in pieces, so that a device or a pipe with no end (/dev/zero) stops at the limit
     // instead of filling memory.
     const std::uint64_t limit = process_input_limits().max_file_bytes;
+    const auto too_large = [&] {
+        return input_error(path.string(), "larger than " + std::to_string(limit >> 20) +
+                                              " MiB, the limit on input files (--max-file-mb raises it)");
+    };
     std::string text;
-    // The whole file at once where its size is known: growing by pieces copied it over and over.
-    if (const auto size = std::filesystem::file_size(path, error); !error)
-        text.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(size, limit) + 1));
+    // A regular file's size is known: refused unread when too large, else read into a string of
+    // its size (growing it piece by piece copied it over and over), up to a size that leaves a
+    // raised limit's huge sparse file to fail as it is read.
+    if (const auto size = std::filesystem::file_size(path, error); !error) {
+        if (size > limit) throw too_large();
+        text.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(size, std::uint64_t{256} << 20)) + 1);
+    }
     std::array<char, 1 << 16> piece;
     while (in) {
         in.read(piece.data(), piece.size());
         text.append(piece.data(), static_cast<std::size_t>(in.gcount()));
-        if (text.size() > limit)
-            throw input_error(path.string(), "larger than " + std::to_string(limit >> 20) +
-                                                 " MiB, the limit on input files (--max-file-mb raises it)");
+        if (text.size() > limit) throw too_large();
     }
     if (in.bad()) throw input_error(path.string(), "cannot read file");
     return text;

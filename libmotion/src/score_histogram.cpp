@@ -42,18 +42,20 @@ struct mantissa_bins {
     }
 };
 
+const mantissa_bins mantissa_table;
+
 }  // namespace
 
 int score_histogram::bin(float score) {
     if (!(score > 0)) return 0;
-    static const mantissa_bins table;
     const std::uint32_t bits = std::bit_cast<std::uint32_t>(score);
     const int octave = static_cast<int>(bits >> mantissa_bits) - 127;  // floor(log2(score)); denormals below
     if (octave < lowest_octave) return 1;
     if (octave >= lowest_octave + octaves) return bins - 1;  // and infinity
     const std::uint32_t mantissa = bits & ((1u << mantissa_bits) - 1);
     const std::uint32_t segment = mantissa >> (mantissa_bits - segment_bits);
-    const int within = table.first_bin[segment] + (mantissa >= table.next_bin_from[segment] ? 1 : 0);
+    const int within =
+        mantissa_table.first_bin[segment] + (mantissa >= mantissa_table.next_bin_from[segment] ? 1 : 0);
     return 1 + (octave - lowest_octave) * bins_per_octave + within;
 }
 
