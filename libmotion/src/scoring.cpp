@@ -719,10 +719,15 @@ class tile_kernel {
 score_tile transposed(const score_tile& tile, std::vector<float>& buffer) {
     const int rows = tile.rows(), cols = tile.cols();
     buffer.resize(tile.scores.size());
-    for (int r = 0; r < rows; ++r)
-        for (int c = 0; c < cols; ++c)
-            buffer[static_cast<std::size_t>(c) * rows + r] =
-                tile.scores[static_cast<std::size_t>(r) * cols + c];
+    // In squares of 16 x 16, so that both sides' lines stay in the cache (row by row, each
+    // column written was a cache line per value).
+    constexpr int square = 16;
+    for (int r0 = 0; r0 < rows; r0 += square)
+        for (int c0 = 0; c0 < cols; c0 += square)
+            for (int r = r0; r < std::min(rows, r0 + square); ++r)
+                for (int c = c0; c < std::min(cols, c0 + square); ++c)
+                    buffer[static_cast<std::size_t>(c) * rows + r] =
+                        tile.scores[static_cast<std::size_t>(r) * cols + c];
     score_tile mirror;
     mirror.row_begin = tile.col_begin, mirror.row_end = tile.col_end;
     mirror.col_begin = tile.row_begin, mirror.col_end = tile.row_end;
