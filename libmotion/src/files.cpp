@@ -36,8 +36,8 @@ std::string read_text_file(const std::filesystem::path& path) {
     };
     std::string text;
     // A regular file's size is known: refused unread when too large, else read into a string of
-    // its size (growing it piece by piece copied it over and over), up to a size that leaves a
-    // raised limit's huge sparse file to fail as it is read.
+    // its size (growing it piece by piece copied it over and over), reserved 256 MiB at most, so
+    // that under a raised limit a huge file fails as it is read, not in one allocation.
     if (const auto size = std::filesystem::file_size(path, error); !error) {
         if (size > limit) throw too_large();
         text.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(size, std::uint64_t{256} << 20)) + 1);
