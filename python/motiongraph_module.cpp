@@ -193,6 +193,15 @@ PYBIND11_MODULE(motiongraph, m) {
                    std::to_string(c.fps()) + " fps, " + std::to_string(c.points()) + " points>";
         });
     m.def("load_bvh", &motion::load_bvh, "path"_a, "Reads a BVH file; the clip's name is the file's stem.");
+    m.def(
+        "load_bvh_files",
+        [](const std::vector<std::filesystem::path>& paths, int threads) {
+            const py::gil_scoped_release unlocked;
+            return motion::load_bvh_files(paths, threads);
+        },
+        "paths"_a, "threads"_a = 0,
+        "Reads BVH files on `threads` threads (0: all cores), in order; when some are bad, raises the "
+        "first bad file's error in that order.");
     m.def("parse_bvh", &motion::parse_bvh, "text"_a, "name"_a,
           "Parses BVH text; `name` labels the clip and errors.");
     m.def("save_bvh", &motion::save_bvh, "clip"_a, "path"_a,

@@ -132,6 +132,22 @@ def test_metric_reads_writes_and_reports_errors(tmp_path):
     assert isinstance(error.value, ValueError)
 
 
+def test_files_are_read_in_order_on_several_threads_and_the_first_bad_one_is_named(tmp_path):
+    files = walks(6)
+    clips = mg.load_bvh_files(files, threads=2)
+    assert [c.source for c in clips] == [str(f) for f in files]
+    for clip, file in zip(clips, files):
+        alone = mg.load_bvh(file)
+        assert np.array_equal(clip.rotations, alone.rotations)
+        assert np.array_equal(clip.translations, alone.translations)
+    bad = tmp_path / "bad.bvh"
+    bad.write_text(files[0].read_text() + " 1\n")
+    with pytest.raises(mg.InputError) as error:
+        mg.load_bvh_files([files[1], bad, tmp_path / "missing.bvh"], threads=3)
+    assert error.value.file == str(bad)
+    assert "more frame lines than Frames: says" in error.value.message
+
+
 def test_a_bad_bvh_names_its_line_and_column():
     with pytest.raises(mg.InputError) as error:
         mg.parse_bvh("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n", "truncated.bvh")
