@@ -26,10 +26,10 @@ int bin_by_log2(float score) {
 }  // namespace
 
 TEST_CASE("a score's bin is the log2 formula's beside every bin edge and elsewhere", "[histogram]") {
-    int compared = 0;
     // Each edge 2^(k / 64) of every octave, and the floats within 4 steps of it either way.
-    for (int octave = score_histogram::lowest_octave - 1;
-         octave <= score_histogram::lowest_octave + score_histogram::octaves; ++octave)
+    const int first_octave = score_histogram::lowest_octave;
+    const int last_octave = score_histogram::lowest_octave + score_histogram::octaves - 1;
+    for (int octave = first_octave - 1; octave <= last_octave + 1; ++octave)
         for (int k = 0; k < score_histogram::bins_per_octave; ++k) {
             const auto edge = static_cast<float>(std::exp2(octave + k / 64.0));
             const auto bits = std::bit_cast<std::uint32_t>(edge);
@@ -37,8 +37,14 @@ TEST_CASE("a score's bin is the log2 formula's beside every bin edge and elsewhe
                 const float score = std::bit_cast<float>(b);
                 INFO(score);
                 REQUIRE(score_histogram::bin(score) == bin_by_log2(score));
-                ++compared;
             }
+            // Inside the range the nine floats meet exactly that edge: two neighbouring bins.
+            const bool clamped =
+                octave < first_octave || octave > last_octave || (octave == first_octave && k == 0);
+            if (!clamped)
+                CHECK(score_histogram::bin(std::bit_cast<float>(bits + 4)) -
+                          score_histogram::bin(std::bit_cast<float>(bits - 4)) ==
+                      1);
         }
     std::mt19937 random(7);
     std::uniform_int_distribution<std::uint32_t> any_positive(1, 0x7f7fffffu);
@@ -47,7 +53,6 @@ TEST_CASE("a score's bin is the log2 formula's beside every bin edge and elsewhe
         INFO(score);
         REQUIRE(score_histogram::bin(score) == bin_by_log2(score));
     }
-    CHECK(compared == 81 * 64 * 9 + 64 * 9);
     for (const float none : {0.0f, -0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN()})
         CHECK(score_histogram::bin(none) == 0);
     CHECK(score_histogram::bin(std::numeric_limits<float>::denorm_min()) == 1);
