@@ -26,6 +26,7 @@ add_library(motion
   src/process_group.cpp
   src/quality.cpp
   src/period.cpp
+  src/prefault.cpp
   src/resample.cpp
   src/score_histogram.cpp
   src/scoring.cpp

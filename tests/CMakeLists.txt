@@ -20,6 +20,7 @@ add_executable(unit_tests
   perceptual_test.cpp
   reference_test.cpp
   resample_test.cpp
+  prefault_test.cpp
   score_histogram_test.cpp
   scoring_test.cpp
   timewarp_test.cpp

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "euler.hpp"
+#include "prefault.hpp"
 
 namespace motion {
 namespace {
@@ -325,8 +326,13 @@ class bvh_parser {
 
         std::vector<double> values(channels);
         const int points = c.points();
-        c.rotations.resize(static_cast<std::size_t>(c.frames) * points);
-        c.translations.resize(static_cast<std::size_t>(c.frames) * points);
+        const auto values_stored = static_cast<std::size_t>(c.frames) * points;
+        c.rotations.reserve(values_stored);
+        c.translations.reserve(values_stored);
+        detail::prefault(c.rotations.data(), values_stored * sizeof(c.rotations[0]));
+        detail::prefault(c.translations.data(), values_stored * sizeof(c.translations[0]));
+        c.rotations.resize(values_stored);
+        c.translations.resize(values_stored);
         token t = tokens_.next();
         for (int frame = 0; frame < c.frames; ++frame) {
             if (t.text.empty())

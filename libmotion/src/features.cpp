@@ -5,6 +5,8 @@
 #include <motion/resample.hpp>
 #include <optional>
 
+#include "prefault.hpp"
+
 namespace motion {
 namespace {
 
@@ -22,7 +24,10 @@ void prepare_points(weighted_points& out, const std::vector<double>& weights, do
     const int n = static_cast<int>(out.points.size());
     out.weights.resize(n);
     for (int p = 0; p < n; ++p) out.weights[p] = static_cast<float>(coefficient * weights[out.points[p]]);
-    for (auto* track : {&out.x, &out.y, &out.z}) track->setZero(n, frames + track_padding);
+    for (auto* track : {&out.x, &out.y, &out.z}) {
+        detail::resize_prefaulted(*track, n, frames + track_padding);
+        track->setZero();
+    }
 }
 
 void store(weighted_points& out, int frame, std::span<const Eigen::Vector3d> values,
@@ -83,8 +88,8 @@ frame_features make_features(const clip& original, const metric& m) {
     const auto cloud = static_cast<Eigen::Index>(out.cloud_points.size());
     out.cloud_weights.resize(cloud);
     for (Eigen::Index p = 0; p < cloud; ++p) out.cloud_weights[p] = cloud_weights[out.cloud_points[p]];
-    out.cloud_x.resize(c.frames, cloud);
-    out.cloud_z.resize(c.frames, cloud);
+    detail::resize_prefaulted(out.cloud_x, c.frames, cloud);
+    detail::resize_prefaulted(out.cloud_z, c.frames, cloud);
 
     prepare_points(out.positions, position_weights, m.positions.coefficient, c.frames);
     prepare_points(out.velocities, velocity_weights, m.velocities.coefficient, c.frames);
@@ -93,7 +98,8 @@ frame_features make_features(const clip& original, const metric& m) {
     const bool angles_on = m.angles.coefficient > 0;
     out.pelvis_weight =
         angles_on ? static_cast<float>(m.angles.coefficient * angle_weights[out.pelvis]) : 0.0f;
-    out.pelvis_rotation.setZero(4, c.frames + track_padding);
+    detail::resize_prefaulted(out.pelvis_rotation, 4, c.frames + track_padding);
+    out.pelvis_rotation.setZero();
     auto& rotations = out.local_rotations;
     for (const int k : angles_on ? nonzero(angle_weights) : std::vector<int>{}) {
         if (k == out.pelvis) continue;
@@ -101,8 +107,10 @@ frame_features make_features(const clip& original, const metric& m) {
         rotations.weights.push_back(static_cast<float>(m.angles.coefficient * angle_weights[k]));
     }
     const auto joints = static_cast<Eigen::Index>(rotations.joints.size());
-    for (auto* track : {&rotations.w, &rotations.x, &rotations.y, &rotations.z})
-        track->setZero(joints, c.frames + track_padding);
+    for (auto* track : {&rotations.w, &rotations.x, &rotations.y, &rotations.z}) {
+        detail::resize_prefaulted(*track, joints, c.frames + track_padding);
+        track->setZero();
+    }
 
     // Forward kinematics streams through the frames, keeping three for the central differences,
     // so memory grows with the clip only by what the features themselves hold.
@@ -147,6 +155,8 @@ frame_features make_features(const clip& original, const metric& m) {
     const double cloud_weight = out.cloud_weights.sum();
     out.centroid_x = out.cloud_x * out.cloud_weights / cloud_weight;
     out.centroid_z = out.cloud_z * out.cloud_weights / cloud_weight;
+    detail::resize_prefaulted(out.centred_x, c.frames, cloud);
+    detail::resize_prefaulted(out.centred_z, c.frames, cloud);
     out.centred_x = (out.cloud_x.colwise() - out.centroid_x).cast<float>();
     out.centred_z = (out.cloud_z.colwise() - out.centroid_z).cast<float>();
     return out;

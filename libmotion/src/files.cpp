@@ -14,6 +14,8 @@
 #include <random>
 #include <system_error>
 
+#include "prefault.hpp"
+
 namespace motion {
 
 input_limits& process_input_limits() {
@@ -41,6 +43,7 @@ std::string read_text_file(const std::filesystem::path& path) {
     if (const auto size = std::filesystem::file_size(path, error); !error) {
         if (size > limit) throw too_large();
         text.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(size, std::uint64_t{256} << 20)) + 1);
+        detail::prefault(text.data(), text.capacity());
     }
     std::array<char, 1 << 16> piece;
     while (in) {

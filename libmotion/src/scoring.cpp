@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "floor_fit.hpp"
+#include "prefault.hpp"
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -386,7 +387,10 @@ class tile_kernel {
     /// Scores rows [i0, i1) x columns [j0, j1) into `out`, row-major.
     void run(int i0, int i1, int j0, int j1, std::vector<float>& out) {
         const int cols = j1 - j0;
-        out.resize(static_cast<std::size_t>(i1 - i0) * cols);
+        const auto scores = static_cast<std::size_t>(i1 - i0) * cols;
+        out.reserve(scores);
+        detail::prefault(out.data(), scores * sizeof(float));
+        out.resize(scores);
         cross_products(i0, i1, j0, j1);
         // Blocks outermost: a block of B's tracks stays in the first-level cache over all rows.
         for (int b0 = j0; b0 < j1; b0 += block_width) {
@@ -459,22 +463,22 @@ class tile_kernel {
         const int cols = std::min(b_.frames, j1 + h_) - col0_;
         const int points = static_cast<int>(a_.cloud_weights.size());
         const auto root_w = root_weights_.asDiagonal();
-        a_factor_.resize(rows, 2 * points);
+        detail::resize_prefaulted(a_factor_, rows, 2 * points);
         a_factor_.leftCols(points).noalias() = a_.centred_x.middleRows(row0_, rows) * root_w;
         a_factor_.rightCols(points).noalias() = a_.centred_z.middleRows(row0_, rows) * root_w;
         // B's factor, [x z] by coordinate, frames along the rows, padded with zeros to whole blocks.
         const int padded = (cols + block_width - 1) / block_width * block_width;
-        b_factor_.resize(2 * points, padded);
+        detail::resize_prefaulted(b_factor_, 2 * points, padded);
         // The padding's products are dropped; zeros keep stray NaNs or denormals out of them.
         b_factor_.rightCols(padded - cols).setZero();
         b_factor_.topLeftCorner(points, cols) = (b_.centred_x.middleRows(col0_, cols) * root_w).transpose();
         b_factor_.bottomLeftCorner(points, cols) =
             (b_.centred_z.middleRows(col0_, cols) * root_w).transpose();
-        centred_dot_.resize(rows, padded);
-        centred_cross_.resize(rows, padded);
+        detail::resize_prefaulted(centred_dot_, rows, padded);
+        detail::resize_prefaulted(centred_cross_, rows, padded);
         in_row_groups(0, rows, [&]<int group>(int r) { centred_products<group>(r); });
         for (prefix_matrix* prefix : {&dot_, &cross_}) {
-            prefix->resize(rows + 1, cols + 1);
+            detail::resize_prefaulted(*prefix, rows + 1, cols + 1);
             prefix->row(0).setZero();
             prefix->col(0).setZero();
         }
@@ -718,6 +722,8 @@ class tile_kernel {
 /// The tile's scores transposed into `buffer`, as a tile of B x A.
 score_tile transposed(const score_tile& tile, std::vector<float>& buffer) {
     const int rows = tile.rows(), cols = tile.cols();
+    buffer.reserve(tile.scores.size());
+    detail::prefault(buffer.data(), tile.scores.size() * sizeof(float));
     buffer.resize(tile.scores.size());
     // In squares of 16 x 16, so that both sides' lines stay in the cache (row by row, each
     // column written was a cache line per value).
