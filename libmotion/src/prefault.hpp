@@ -7,10 +7,10 @@ namespace motion::detail {
 
 /// Maps the pages under [data, data + bytes) ahead of their first write, in one system call,
 /// where the range is large enough to pay for it. On a virtual machine whose page faults trap to
-/// the hypervisor (the 2-core EPYC of docs/performance.md: 9 us per 4 KiB page faulted, 0.85 us
-/// populated) a build spent a sixth of its processor time touching fresh memory. Only for memory
-/// about to be written whole; best effort: nothing where the system has no MADV_POPULATE_WRITE
-/// (Linux before 5.14) or refuses it.
+/// the hypervisor (the 2-core EPYC of docs/performance.md: 9 us per fresh 4 KiB page faulted in,
+/// 0.85 us populated) faulting them in page by page took 4 % of the CMU pair's build.
+/// Only for memory about to be written whole; best effort: nothing where the system has no
+/// MADV_POPULATE_WRITE (Linux before 5.14) or refuses it.
 void prefault(const void* data, std::size_t bytes);
 
 /// `m` resized to rows x cols (Eigen's resize: reallocated only for another size), its pages
