@@ -63,6 +63,7 @@ bool blend_fits(const frame_features& a, const frame_features& b, bool same_clip
 /// The candidates under their thresholds, with the regular blend.
 std::vector<ranked_candidate> ranked_regular(const transition_search_result& search, int half) {
     std::vector<ranked_candidate> out;
+    out.reserve(search.candidates.size());
     for (const auto& c : search.candidates)
         out.push_back({c, half, c.score / search.threshold(c.from_clip, c.to_clip), false});
     sort_ranked(out);
@@ -613,11 +614,13 @@ std::optional<graph_build_result> build_motion_graph(std::span<const frame_featu
     std::vector<graph_clip> clips;
     for (const auto& f : features) clips.push_back({f.name, "", f.frames, f.frame_time});
     std::vector<merge_candidate> merges;
+    merges.reserve(regular.size() + bridges.size());
     for (const auto& r : regular) merges.push_back({&r, 1.0});
     for (const auto& b : bridges) merges.push_back({&b, settings.bridge_limit});
     std::stable_sort(merges.begin(), merges.end(),
                      [](const auto& x, const auto& y) { return x.candidate->ratio < y.candidate->ratio; });
     std::vector<const merge_candidate*> merges_by_score;
+    merges_by_score.reserve(merges.size());
     for (const auto& m : merges) merges_by_score.push_back(&m);
     std::stable_sort(merges_by_score.begin(), merges_by_score.end(), [](const auto* x, const auto* y) {
         return x->candidate->candidate.score < y->candidate->candidate.score;
