@@ -4,6 +4,7 @@
 #include <motion/files.hpp>
 #include <motion/quality.hpp>
 #include <motion/synthesis.hpp>
+#include <motion/walk_log.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -15,14 +16,10 @@ namespace {
 using json = nlohmann::ordered_json;
 
 json measures_json(const motion::quality_measures& m, bool details) {
-    json j{{"frames", m.frames},
-           {"seconds", m.seconds},
-           {"footsteps", m.drifts.size()},
-           {"drift_median", m.drift_median},
-           {"drift_p90", m.drift_p90},
-           {"largest_acceleration", m.largest_acceleration},
-           {"hitches", m.hitches.size()},
-           {"hitches_per_minute", m.hitches_per_minute}};
+    json j{{"frames", m.frames},           {"seconds", m.seconds},
+           {"footsteps", m.drifts.size()}, {"drift_median", m.drift_median},
+           {"drift_p90", m.drift_p90},     {"largest_acceleration", m.largest_acceleration},
+           {"hitches", m.hitches.size()},  {"hitches_per_minute", m.hitches_per_minute}};
     if (details) {
         j["footstep_drifts"] = m.drifts;
         j["accelerations"] = m.accelerations;
@@ -48,7 +45,8 @@ void add_evaluate_command(CLI::App& app) {
                     "The source clips to compare with: BVH files, folders or @LIST files");
     cmd->add_option("--log", opts->log, "The walk's log from synth --log: adds the share of blended frames");
     cmd->add_flag("--json", opts->json, "Print JSON");
-    cmd->add_flag("--details", opts->details, "With --json: every footstep's drift, every frame's acceleration, the hitches");
+    cmd->add_flag("--details", opts->details,
+                  "With --json: every footstep's drift, every frame's acceleration, the hitches");
     cmd->callback([opts] {
         const motion::clip walk = motion::load_bvh(opts->walk);
         const motion::quality_measures measured = motion::measure_quality(walk);
@@ -58,8 +56,11 @@ void add_evaluate_command(CLI::App& app) {
             reference = motion::measure_quality(clips);
         }
         std::optional<double> blended;
-        if (!opts->log.empty())
-            blended = motion::blended_share(motion::load_walk_log(opts->log), walk.frames);
+        if (!opts->log.empty()) {
+            const motion::walk_log log = motion::load_walk_log(opts->log);
+            motion::check_log_belongs(log, opts->log, walk);
+            blended = motion::blended_share(log, walk.frames);
+        }
         if (opts->json) {
             json j{{"walk", opts->walk}, {"measures", measures_json(measured, opts->details)}};
             if (blended) j["measures"]["blended_share"] = *blended;

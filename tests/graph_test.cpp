@@ -551,11 +551,25 @@ TEST_CASE("a graph's clips are read beside it, or under --clips-root, and must b
         CHECK(std::filesystem::equivalent(motion::clip_path(stored.clips[c], path), clips[c].source));
     }
     CHECK(motion::load_graph_clips(stored, path).size() == 2);
-    // Moved with its clips, the graph still finds them; --clips-root points anywhere else.
-    std::filesystem::create_directories(folder / "moved" / "graphs");
-    std::filesystem::copy_file(path, folder / "moved" / "graphs" / "g.json");
-    CHECK(motion::clip_path(stored.clips[0], folder / "moved" / "graphs" / "g.json", folder / "elsewhere") ==
-          folder / "elsewhere" / stored.clips[0].source);
+    // --clips-root: the clips laid out there as beside the graph (here in a folder "clips"), or
+    // all in it by file name.
+    motion::motion_graph moved = stored;
+    const auto laid_out = folder / "laid_out";
+    const auto flat = folder / "flat";
+    std::filesystem::create_directories(laid_out / "clips");
+    std::filesystem::create_directories(flat);
+    for (std::size_t c = 0; c < clips.size(); ++c) {
+        const auto name = std::filesystem::path(clips[c].source).filename();
+        moved.clips[c].source = (std::filesystem::path("clips") / name).string();
+        std::filesystem::copy_file(clips[c].source, laid_out / "clips" / name);
+        std::filesystem::copy_file(clips[c].source, flat / name);
+    }
+    const auto first_name = std::filesystem::path(clips[0].source).filename();
+    CHECK(motion::clip_path(moved.clips[0], path, laid_out) == laid_out / "clips" / first_name);
+    CHECK(motion::clip_path(moved.clips[0], path, flat) == flat / first_name);
+    CHECK(motion::load_graph_clips(moved, path, laid_out).size() == 2);
+    CHECK(motion::load_graph_clips(moved, path, flat).size() == 2);
+    CHECK(motion::clip_path(moved.clips[0], path, folder / "elsewhere") == folder / "elsewhere" / first_name);
     // A clip of another skeleton under a graph's name is refused, not read past.
     motion::motion_graph other = stored;
     other.clips[1].source = test_data::file("cmu/131_01.bvh").string();

@@ -16,10 +16,17 @@ namespace motion {
 std::filesystem::path clip_path(const graph_clip& clip, const std::filesystem::path& graph_path,
                                 const std::filesystem::path& clips_root) {
     const std::filesystem::path source = clip.source;
-    if (!clips_root.empty()) return clips_root / (source.is_absolute() ? source.filename() : source);
+    std::error_code error;
+    if (!clips_root.empty()) {
+        // Laid out there as beside the graph, else by its file name alone: a graph's clips have
+        // distinct names (the builder refuses two of one base name).
+        if (const auto laid_out = clips_root / source;
+            source.is_relative() && std::filesystem::exists(laid_out, error))
+            return laid_out;
+        return clips_root / source.filename();
+    }
     if (source.is_absolute()) return source;
     const std::filesystem::path beside = graph_path.parent_path() / source;
-    std::error_code error;
     return std::filesystem::exists(beside, error) || !std::filesystem::exists(source, error) ? beside
                                                                                              : source;
 }

@@ -93,16 +93,9 @@ void write_viewer_page(const viewer_contents& contents, const std::filesystem::p
     if (contents.motions.empty()) throw settings_error("motions", "must hold at least one motion to show");
     if (contents.log && !contents.graph)
         throw input_error(contents.log_source, "is a walk's log: the viewer needs the graph it walked too");
-    if (contents.log) {
-        // The log of another walk than the first motion would name the wrong clips at each time.
-        const clip& walk = contents.motions.front();
-        const double logged = contents.log->frames * contents.log->frame_time;
-        if (std::abs(logged - walk.duration()) > std::max(contents.log->frame_time, walk.frame_time) + 1e-9)
-            throw input_error(contents.log_source, "is the log of a " + std::to_string(logged) + " s walk; " +
-                                                       walk.source + " is " +
-                                                       std::to_string(walk.duration()) +
-                                                       " s (the log belongs to the first motion)");
-    }
+    if (contents.log)
+        check_log_belongs(*contents.log, contents.log_source, contents.motions.front(),
+                          "the log belongs to the first motion");
     const std::string three = detail::read_three_js(settings.three_js);
     json motions = json::array();
     for (const clip& c : contents.motions) motions.push_back(page_motion(c, settings.fps));

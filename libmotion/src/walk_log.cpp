@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <cmath>
 #include <motion/files.hpp>
+#include <motion/input_error.hpp>
 #include <motion/walk_log.hpp>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -112,6 +114,16 @@ double blended_share(const walk_log& log, int frames) {
         if (s.kind == edge_kind::transition)
             blended += std::max(0, std::min(s.output_end, frames) - std::min(s.output_begin, frames));
     return static_cast<double>(blended) / frames;
+}
+
+void check_log_belongs(const walk_log& log, const std::string& log_source, const clip& walk,
+                       const std::string& whose) {
+    const double logged = log.frames * log.frame_time;
+    if (std::abs(logged - walk.duration()) > std::max(log.frame_time, walk.frame_time) + 1e-9)
+        throw input_error(log_source, "is the log of a " + std::to_string(logged) + " s walk; " +
+                                          (walk.source.empty() ? walk.name : walk.source) + " is " +
+                                          std::to_string(walk.duration()) + " s" +
+                                          (whose.empty() ? "" : " (" + whose + ")"));
 }
 
 }  // namespace motion

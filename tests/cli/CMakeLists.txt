@@ -267,7 +267,7 @@ cli_test(matrix_rates_differ EXIT 1 NEEDS loop60 ARGS matrix ${bandai} ${work}/l
 cli_test(inspect_check EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json --check
          STDERR "${work}/graph.json: the graph and its 5 clips check out")
 cli_test(inspect_check_elsewhere EXIT 1 NEEDS demo_graph ARGS inspect ${work}/graph.json --check --clips-root ${work}/empty
-         STDERR "graphbuild: error: ${work}/empty/demo/walk_brisk.bvh: cannot open file")
+         STDERR "graphbuild: error: ${work}/empty/walk_brisk.bvh: cannot open file")
 
 # Walks an animator would accept: a log of what played, feet locked by default, rates, evaluate.
 cli_test(synth_log EXIT 0 NEEDS demo_graph ARGS synth ${work}/graph.json --seconds 4 --seed 2 --out ${work}/logged.bvh
@@ -284,6 +284,9 @@ cli_test(synth_bad_fps EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --f
 cli_test(synth_log_is_graph EXIT 1 NEEDS demo_graph ARGS synth ${work}/graph.json --out ${work}/w.bvh --log ${work}/graph.json
          STDERR "graphbuild: error: ${work}/graph.json: is also an input of this run; it would be overwritten")
 file(WRITE ${work}/bad_log.json "{\"format\": \"motiongraph-walk/1\", \"frames\": -3}")
+cli_test(evaluate_log_of_another_walk EXIT 1 ARGS evaluate ${work}/walk.bvh --log ${work}/walk_log.json
+         STDERR "graphbuild: error: ${work}/walk_log.json: is the log of a 4.000000 s walk; ${work}/walk.bvh is 5.000000 s")
+set_tests_properties(cli.evaluate_log_of_another_walk PROPERTIES FIXTURES_REQUIRED "demo_log;demo_walk")
 cli_test(evaluate_bad_log EXIT 1 NEEDS demo_log ARGS evaluate ${work}/logged.bvh --log ${work}/bad_log.json
          STDERR "graphbuild: error: ${work}/bad_log.json:1:44: frames: expected a whole number in [0, 100000000], found -3")
 

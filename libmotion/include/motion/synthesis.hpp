@@ -16,7 +16,7 @@ namespace motion {
 
 /// Where a graph's clip is read from: its source, relative to the graph file's folder (a graph
 /// written before sources were stored so, relative to the current folder, is read too), or, with
-/// `clips_root`, relative to that folder (an absolute source: its file name there).
+/// `clips_root`, relative to that folder where it is there, else its file name in that folder.
 std::filesystem::path clip_path(const graph_clip& clip, const std::filesystem::path& graph_path,
                                 const std::filesystem::path& clips_root = {});
 

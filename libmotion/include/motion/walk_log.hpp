@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <motion/alignment.hpp>
+#include <motion/clip.hpp>
 #include <motion/motion_graph.hpp>
 #include <string>
 #include <string_view>
@@ -45,5 +46,11 @@ walk_log load_walk_log(const std::filesystem::path& path);
 
 /// The share of the first `frames` output frames (at the graph's rate) that are blends.
 double blended_share(const walk_log& log, int frames);
+
+/// Throws input_error naming `log_source` unless the log's walk lasts as long as `walk`, to a
+/// frame of either's rate: the log of another walk would name the wrong clips at each time.
+/// `whose` ends the message, saying which motion the log was taken to belong to.
+void check_log_belongs(const walk_log& log, const std::string& log_source, const clip& walk,
+                       const std::string& whose = "");
 
 }  // namespace motion
