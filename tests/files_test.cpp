@@ -67,6 +67,21 @@ TEST_CASE("an output that is an input, or named twice, is refused before any wor
           }) == "-: standard output is named twice as an output of this run");
 }
 
+TEST_CASE("an output whose folder is missing or is a file is refused before any work", "[files]") {
+    const fs::path folder = scratch("unwritable");
+    std::ofstream(folder / "file") << "x";
+    const std::string missing = (folder / "no" / "g.json").string();
+    CHECK(error_of([&] { motion::refuse_clobbering({}, {missing}); }) ==
+          missing + ": cannot be written: the folder " + (folder / "no").string() + " does not exist");
+    const std::string under_file = (folder / "file" / "g.json").string();
+    CHECK(error_of([&] { motion::refuse_clobbering({}, {under_file}); }) ==
+          under_file + ": cannot be written: " + (folder / "file").string() + " is not a folder");
+    // A name without a folder is in the current one.
+    CHECK(error_of([&] {
+              motion::refuse_clobbering({}, {"g.json", (folder / "g.json").string()});
+          }) == "no error");
+}
+
 TEST_CASE("several outputs are written all or none", "[files]") {
     const fs::path folder = scratch("all_or_none");
     motion::output_files outputs;

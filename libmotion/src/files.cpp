@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <fstream>
@@ -116,7 +117,9 @@ bool written_in_place(const std::filesystem::path& path) {
 
 void write_stream(const std::filesystem::path& path, std::ofstream& out,
                   const std::function<void(std::ostream&)>& write) {
-    if (!out) throw input_error(path.string(), "cannot open for writing");
+    if (!out)
+        throw input_error(path.string(),
+                          std::string("cannot open for writing (") + std::strerror(errno) + ")");
     write(out);
     out.flush();
     if (!out) throw input_error(path.string(), "write failed");
@@ -196,6 +199,26 @@ void output_files::commit() {
     outputs_.clear();
 }
 
+namespace {
+
+/// Throws input_error naming `output` when its folder is missing, is no folder, or cannot be
+/// written in: found before the work rather than after it.
+void refuse_unwritable(const std::filesystem::path& output) {
+    const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
+    std::error_code error;
+    const auto status = std::filesystem::status(folder, error);
+    if (!std::filesystem::exists(status))
+        throw input_error(output.string(),
+                          "cannot be written: the folder " + folder.string() + " does not exist");
+    if (!std::filesystem::is_directory(status))
+        throw input_error(output.string(), "cannot be written: " + folder.string() + " is not a folder");
+    if (access(folder.c_str(), W_OK | X_OK) != 0)
+        throw input_error(output.string(),
+                          "cannot be written in " + folder.string() + " (" + std::strerror(errno) + ")");
+}
+
+}  // namespace
+
 void refuse_clobbering(const std::vector<std::filesystem::path>& inputs,
                        const std::vector<std::filesystem::path>& outputs) {
     const auto canonical = [](const std::filesystem::path& p) {
@@ -211,6 +234,7 @@ void refuse_clobbering(const std::vector<std::filesystem::path>& inputs,
         throw input_error("-", "standard output is named twice as an output of this run");
     for (const auto& output : outputs) {
         if (output.empty() || output == "-") continue;
+        refuse_unwritable(output);
         const auto c = canonical(output);
         const auto found = std::find(seen.begin(), seen.end(), c);
         if (found != seen.end())

@@ -92,7 +92,7 @@ cli_test(matrix_bad_joint EXIT 1 ARGS matrix ${bandai} --metric ${work}/bad_join
 cli_test(matrix_skeletons EXIT 1 ARGS matrix ${bandai} ${data}/cmu/131_01.bvh
          STDERR "graphbuild: error: 131_01: its skeleton differs from dataset-1_walk_active_001's; clips of different skeletons cannot be compared")
 cli_test(matrix_unwritable EXIT 1 ARGS matrix ${bandai} --csv ${work}/no/such/dir/m.csv
-         STDERR "graphbuild: error: ${work}/no/such/dir/m.csv: cannot open for writing")
+         STDERR "graphbuild: error: ${work}/no/such/dir/m.csv: cannot be written: the folder ${work}/no/such/dir does not exist")
 
 # The graph builder on the project's own demo walks.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -231,9 +231,13 @@ cli_test(build_out_twice EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --out $
          NO_FILE ${work}/twice.json STDERR "graphbuild: error: ${work}/twice.json: is named twice as an output of this run")
 cli_test(build_out_is_input EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/demo/walk_slow.bvh
          STDERR "graphbuild: error: ${work}/demo/walk_slow.bvh: is also an input of this run; it would be overwritten")
+# A folder where a file is to go passes the checks before the work and fails as the outputs are
+# written: then none of them is.
 cli_test(build_all_or_none EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --quiet --out ${work}/none.json
-         --dot ${work}/no/such/dir/g.dot NO_FILE ${work}/none.json
-         STDERR "graphbuild: error: ${work}/no/such/dir/g.dot: cannot open for writing")
+         --dot ${work}/demo NO_FILE ${work}/none.json
+         STDERR "graphbuild: error: ${work}/demo: is a folder, not a file to write")
+cli_test(build_folder_missing EXIT 1 NEEDS demo_walks ARGS build ${work}/demo --out ${work}/no/such/dir/g.json
+         STDERR "graphbuild: error: ${work}/no/such/dir/g.json: cannot be written: the folder ${work}/no/such/dir does not exist")
 cli_test(period_loop_is_input EXIT 1 ARGS period ${bandai} --loop-out ${bandai}
          STDERR "graphbuild: error: ${bandai}: is also an input of this run; it would be overwritten")
 cli_test(synth_out_is_a_clip EXIT 1 NEEDS demo_graph ARGS synth ${work}/graph.json --seconds 1 --out ${work}/demo/walk_brisk.bvh

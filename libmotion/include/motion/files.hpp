@@ -34,8 +34,9 @@ class output_files {
     std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>> outputs_;
 };
 
-/// Throws input_error, before any work is done, when an output is one of the inputs, two outputs
-/// are one file (by their canonical paths) or two are standard output ("-"); empty paths are left alone.
+/// Throws input_error, before any work is done, when an output's folder is missing or cannot be
+/// written in, an output is one of the inputs, two outputs are one file (by their canonical paths)
+/// or two are standard output ("-"); empty paths are left alone.
 void refuse_clobbering(const std::vector<std::filesystem::path>& inputs,
                        const std::vector<std::filesystem::path>& outputs);
 
