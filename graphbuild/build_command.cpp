@@ -138,8 +138,9 @@ void add_build_command(CLI::App& app) {
                     with_default("Seconds between the nodes of one clip at least; 0: no spacing",
                                  defaults.node_spacing_seconds));
     cmd->add_flag("--no-bridges", opts->no_bridges, "Do not join islands of motion with bridge transitions");
-    cmd->add_option("--bridge-blend-seconds", s.bridge_blend_seconds,
-                    with_default("Longest blend of a bridge", defaults.bridge_blend_seconds));
+    auto* bridge_blend = cmd->add_option(
+        "--bridge-blend-seconds", s.bridge_blend_seconds,
+        with_default("Longest blend of a bridge (at least --blend-seconds)", defaults.bridge_blend_seconds));
     cmd->add_option(
         "--bridge-limit", s.bridge_limit,
         with_default("A bridge scores at most this many times its pair's threshold", defaults.bridge_limit));
@@ -157,7 +158,7 @@ void add_build_command(CLI::App& app) {
         ->check(CLI::IsMember({"png", "svg"}));
     cmd->add_option("--threads", s.threads, "Worker threads (default: all cores)");
     cmd->add_flag("--quiet", opts->quiet, "No progress or summary on standard error");
-    cmd->callback([opts] {
+    cmd->callback([opts, bridge_blend] {
         auto& settings = opts->settings;
         if (opts->threshold) {
             settings.rule = motion::threshold_rule::absolute;
@@ -169,6 +170,10 @@ void add_build_command(CLI::App& app) {
             settings.relative_threshold = *opts->relative;
         }
         settings.bridges = !opts->no_bridges;
+        // A bridge blends at least as long as a transition: a longer --blend-seconds alone lengthens
+        // the bridges' too.
+        if (bridge_blend->count() == 0)
+            settings.bridge_blend_seconds = std::max(settings.bridge_blend_seconds, settings.blend_seconds);
         try {
             settings.validate();
         } catch (const motion::settings_error& e) {

@@ -520,7 +520,8 @@ void graph_build_settings::validate() const {
             "node_spacing_seconds", "in [0, 60]", node_spacing_seconds);
     require(
         finite(bridge_blend_seconds) && bridge_blend_seconds >= blend_seconds && bridge_blend_seconds <= 10,
-        "bridge_blend_seconds", "in [blend_seconds, 10]", bridge_blend_seconds);
+        "bridge_blend_seconds", "in [blend_seconds = " + shown(blend_seconds) + ", 10]",
+        bridge_blend_seconds);
     require(finite(bridge_limit) && bridge_limit >= 1, "bridge_limit", "a number >= 1", bridge_limit);
     require(bridges_per_island >= 1 && bridges_per_island <= 1000, "bridges_per_island", "in [1, 1000]",
             bridges_per_island);

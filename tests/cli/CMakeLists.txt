@@ -141,7 +141,10 @@ cli_test(build_empty_graph EXIT 1 ARGS build ${bandai} --threshold 1e-6 --quiet 
 cli_test(build_bad_spacing EXIT 2 NEEDS demo_walks ARGS build ${work}/demo --spacing -1 --out ${work}/never.json NO_FILE ${work}/never.json
          STDERR "graphbuild: error: --spacing: must be in [0, 60], got -1")
 cli_test(build_bad_bridge_blend EXIT 2 NEEDS demo_walks ARGS build ${work}/demo --bridge-blend-seconds 0.1 --out ${work}/never.json
-         STDERR "graphbuild: error: --bridge-blend-seconds: must be in [blend_seconds, 10], got 0.1")
+         STDERR "graphbuild: error: --bridge-blend-seconds: must be in [blend_seconds = 0.3, 10], got 0.1")
+# A longer blend alone takes the bridges' longest blend with it.
+cli_test(build_long_blend EXIT 0 NEEDS demo_walks ARGS build ${work}/demo --blend-seconds 0.9 --quiet --out ${work}/long_blend.json
+         FILE ${work}/long_blend.json "\"blend_seconds\":0.9,.*\"bridge_blend_seconds\":0.9,")
 cli_test(inspect_text EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json
          STDOUT "components +1 strongly connected, 0 dead ends\ncoverage +5 of 5 clips .*walk_turn_right")
 cli_test(inspect_json EXIT 0 NEEDS demo_graph ARGS inspect ${work}/graph.json --json
