@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "inputs.hpp"
 #include "options.hpp"
 #include "tables.hpp"
 
@@ -21,20 +22,15 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-std::string clip_name(const std::string& name_or_file) {
-    const std::filesystem::path path(name_or_file);
-    return path.extension() == ".bvh" ? path.stem().string() : name_or_file;
+std::string clip_name(const std::filesystem::path& name_or_file) {
+    return name_or_file.extension() == ".bvh" ? name_or_file.stem().string() : name_or_file.string();
 }
 
 /// The experiment's clips, in its order, from BVH files named like them, read on `threads`
 /// threads (0: all cores).
 std::vector<motion::clip> experiment_clips(const motion::experiment& e, const std::vector<std::string>& files,
                                            const std::string& source, int threads) {
-    std::map<std::string, std::string> by_name;
-    for (const auto& file : files)
-        if (const auto [at, fresh] = by_name.emplace(clip_name(file), file); !fresh)
-            throw motion::input_error(file, "has the base name of " + at->second +
-                                                "; clips are known by their base names, so rename one");
+    const auto by_name = files_by_clip_name({files.begin(), files.end()}, clip_name);
     std::vector<std::filesystem::path> paths;
     for (const auto& name : e.clips) {
         const auto found = by_name.find(name);

@@ -54,15 +54,26 @@ std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& in
     return files;
 }
 
-std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files, int threads) {
-    std::map<std::string, std::string> named;
+std::map<std::string, std::filesystem::path> files_by_clip_name(
+    const std::vector<std::filesystem::path>& files,
+    const std::function<std::string(const std::filesystem::path&)>& name_of) {
+    std::map<std::string, std::filesystem::path> named;
     for (const auto& file : files) {
-        const auto [at, fresh] = named.emplace(file.stem().string(), file.string());
-        if (!fresh)
-            throw motion::input_error(file.string(),
-                                      "has the base name of " + at->second +
-                                          "; clips are known by their base names, so rename one");
+        const auto [at, fresh] = named.emplace(name_of(file), file);
+        if (fresh) continue;
+        std::error_code error;
+        if (std::filesystem::equivalent(file, at->second, error))
+            throw motion::input_error(
+                file.string(), file == at->second ? "is given twice"
+                                                  : "is given twice (also as " + at->second.string() + ")");
+        throw motion::input_error(file.string(), "has the base name of " + at->second.string() +
+                                                     "; clips are known by their base names, so rename one");
     }
+    return named;
+}
+
+std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& files, int threads) {
+    files_by_clip_name(files, [](const std::filesystem::path& file) { return file.stem().string(); });
     return motion::load_bvh_files(files, threads);
 }
 

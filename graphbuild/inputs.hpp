@@ -3,6 +3,8 @@
 // clip by name.
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <motion/clip.hpp>
 #include <motion/motion_graph.hpp>
 #include <string>
@@ -15,6 +17,12 @@ namespace graphbuild {
 /// lines and lines starting with # left out). Throws motion::input_error for a folder without
 /// .bvh files, a list that cannot be read, or no files at all.
 std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& inputs);
+
+/// `files` by the name each one's clip goes by (`name_of`), refusing, naming both, a file given
+/// twice and two files of one name.
+std::map<std::string, std::filesystem::path> files_by_clip_name(
+    const std::vector<std::filesystem::path>& files,
+    const std::function<std::string(const std::filesystem::path&)>& name_of);
 
 /// Reads the clips, each with its source path, on `threads` threads (0: all cores). Clips are
 /// known by their base names, so two files of one base name are an error that names both.

@@ -262,6 +262,8 @@ file(MAKE_DIRECTORY ${work}/again)
 file(COPY ${data}/walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh DESTINATION ${work}/again)
 cli_test(distances_same_base_name EXIT 1 ARGS distances ${bandai} ${work}/again/dataset-1_walk_active_001.bvh
          STDERR "graphbuild: error: ${work}/again/dataset-1_walk_active_001.bvh: has the base name of ${bandai}; clips are known by their base names, so rename one")
+cli_test(build_file_twice EXIT 1 ARGS build ${work}/../work/again/dataset-1_walk_active_001.bvh ${work}/again
+         STDERR "graphbuild: error: ${work}/again/dataset-1_walk_active_001.bvh: is given twice (also as ${work}/../work/again/dataset-1_walk_active_001.bvh)")
 file(WRITE ${work}/fps60.json "{\"fps\": 60}")
 cli_test(period_at_60_fps EXIT 0 ARGS period ${bandai} --metric ${work}/fps60.json --loop-out ${work}/loop60.bvh
          FILE ${work}/loop60.bvh "Frame Time: 0.016666")
