@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <cstring>
 #include <motion/bvh.hpp>
 #include <motion/clip_distance.hpp>
@@ -47,6 +48,11 @@ void require_shape(const doubles& a, int frames, int points, int width, const ch
         throw py::value_error(std::string(name) + " must be frames x points x " + std::to_string(width) +
                               " (" + std::to_string(frames) + " x " + std::to_string(points) + " x " +
                               std::to_string(width) + ")");
+}
+
+/// "name[frame, point]" for the k-th value of a frames x points array.
+std::string element(const char* name, std::size_t k, int points) {
+    return std::string(name) + "[" + std::to_string(k / points) + ", " + std::to_string(k % points) + "]";
 }
 
 doubles rotations_array(const std::vector<Eigen::Quaterniond>& q, int frames, int points) {
@@ -169,11 +175,19 @@ PYBIND11_MODULE(motiongraph, m) {
             [](const motion::clip& c) { return rotations_array(c.rotations, c.frames, c.points()); },
             [](motion::clip& c, const doubles& a) {
                 require_shape(a, c.frames, c.points(), 4, "rotations");
+                // Checked whole before the clip changes: save_bvh could not write a NaN, nor
+                // normalize a zero quaternion into a rotation.
+                std::vector<Eigen::Quaterniond> rotations(c.rotations.size());
                 const double* in = a.data();
-                for (auto& q : c.rotations) {
-                    q = Eigen::Quaterniond(in[3], in[0], in[1], in[2]).normalized();
-                    in += 4;
+                for (std::size_t k = 0; k < rotations.size(); ++k, in += 4) {
+                    const Eigen::Quaterniond q(in[3], in[0], in[1], in[2]);
+                    const double norm = q.norm();
+                    if (!(std::isfinite(norm) && norm > 0))
+                        throw py::value_error(element("rotations", k, c.points()) +
+                                              " must be a quaternion of finite numbers, not all 0");
+                    rotations[k] = q.normalized();
                 }
+                c.rotations = std::move(rotations);
             },
             "frames x points x 4: local rotations as unit quaternions (x, y, z, w); a copy, set it whole")
         .def_property(
@@ -181,11 +195,14 @@ PYBIND11_MODULE(motiongraph, m) {
             [](const motion::clip& c) { return vectors_array(c.translations, c.frames, c.points()); },
             [](motion::clip& c, const doubles& a) {
                 require_shape(a, c.frames, c.points(), 3, "translations");
+                std::vector<Eigen::Vector3d> translations(c.translations.size());
                 const double* in = a.data();
-                for (auto& t : c.translations) {
-                    t = Eigen::Vector3d(in[0], in[1], in[2]);
-                    in += 3;
+                for (std::size_t k = 0; k < translations.size(); ++k, in += 3) {
+                    translations[k] = Eigen::Vector3d(in[0], in[1], in[2]);
+                    if (!translations[k].allFinite())
+                        throw py::value_error(element("translations", k, c.points()) + " must be finite");
                 }
+                c.translations = std::move(translations);
             },
             "frames x points x 3: local translations from the parent, file units; a copy, set it whole")
         .def("__repr__", [](const motion::clip& c) {

@@ -59,6 +59,23 @@ def test_a_clip_written_back_reads_the_same(tmp_path):
     assert np.allclose(back.translations, clip.translations, atol=1e-5)
     with pytest.raises(ValueError, match="rotations must be frames x points x 4"):
         clip.rotations = turned[:, :, :3]
+    # What a BVH file cannot hold is refused whole, naming the frame and point.
+    before = clip.rotations
+    for bad in (np.nan, np.inf):
+        broken = before.copy()
+        broken[3, 2, 1] = bad
+        with pytest.raises(ValueError, match=r"rotations\[3, 2\] must be a quaternion of finite numbers"):
+            clip.rotations = broken
+    broken = before.copy()
+    broken[5, 0] = 0
+    with pytest.raises(ValueError, match=r"rotations\[5, 0\] must be a quaternion of finite numbers, not all 0"):
+        clip.rotations = broken
+    assert np.array_equal(clip.rotations, before)
+    moved = clip.translations
+    moved[7, 1, 2] = np.nan
+    with pytest.raises(ValueError, match=r"translations\[7, 1\] must be finite"):
+        clip.translations = moved
+    assert np.isfinite(clip.translations).all()
 
 
 def test_forward_kinematics_is_graphbuild_fk():
