@@ -87,7 +87,7 @@ void add_design_command(CLI::App& app) {
     cmd->add_option("--trials", opts->trials, "Number of trials")
         ->required()
         ->check(CLI::Range(1, 1'000'000));
-    cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
+    add_seed_option(cmd, opts->seed, "Random seed (default 1)");
     cmd->add_option("--out", opts->out, "The plan (a votes file with no choices yet)")->required();
     cmd->callback([opts] {
         motion::refuse_clobbering(std::vector<std::filesystem::path>(opts->clips.begin(), opts->clips.end()),
@@ -143,7 +143,7 @@ void add_simulate_command(CLI::App& app) {
     cmd->add_option("--clips", opts->clips, "The plan's clips as BVH files")->required();
     cmd->add_option("--noise", opts->noise, "Gaussian noise added to each pair's distance (default 0)")
         ->check(CLI::Range(0.0, 1e6));
-    cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
+    add_seed_option(cmd, opts->seed, "Random seed (default 1)");
     cmd->add_option("--out", opts->out, "The votes file to write")->required();
     cmd->callback([opts] {
         std::vector<std::filesystem::path> inputs{opts->metric, opts->plan};
@@ -191,7 +191,7 @@ void add_fit_command(CLI::App& app) {
     cmd->add_option("--folds", opts->folds,
                     "Folds of the trials for the held-out measures (default 5; 0: none)")
         ->check(CLI::Range(0, 100));
-    cmd->add_option("--seed", opts->seed, "Random seed (default 1)");
+    add_seed_option(cmd, opts->seed, "Random seed (default 1)");
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(0, 4096));
     cmd->add_option("--out", opts->out, "The best fit as metric.json")->required();

@@ -85,4 +85,12 @@ int start_clip_index(const motion::motion_graph& graph, const std::string& name)
     return static_cast<int>(found - graph.clips.begin());
 }
 
+int start_node_index(const motion::motion_graph& graph, int clip, const std::string& clip_name, int frame) {
+    const auto node = std::find_if(graph.nodes.begin(), graph.nodes.end(),
+                                   [&](const auto& n) { return n.clip == clip && n.frame >= frame; });
+    if (node == graph.nodes.end())
+        throw CLI::ValidationError("--start-frame", "clip '" + clip_name + "' has no node at or after it");
+    return static_cast<int>(node - graph.nodes.begin());
+}
+
 }  // namespace graphbuild

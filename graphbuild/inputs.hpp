@@ -32,4 +32,8 @@ std::vector<motion::clip> load_clips(const std::vector<std::filesystem::path>& f
 /// naming that option when the graph has none of that name.
 int start_clip_index(const motion::motion_graph& graph, const std::string& name);
 
+/// The first node of clip `clip_name` (the graph's clip `clip`) at or after `frame`, for
+/// --start-frame; throws CLI::ValidationError naming that option when there is none.
+int start_node_index(const motion::motion_graph& graph, int clip, const std::string& clip_name, int frame);
+
 }  // namespace graphbuild

@@ -1,6 +1,9 @@
 #pragma once
 // Options that several subcommands share.
 
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
 #include <motion/features.hpp>
 #include <motion/input_error.hpp>
 #include <motion/metric.hpp>
@@ -11,6 +14,22 @@ namespace graphbuild {
 /// The metric from --metric, or the built-in default when the option is empty.
 inline motion::metric metric_from_option(const std::string& path) {
     return path.empty() ? motion::default_metric() : motion::load_metric(path);
+}
+
+/// --seed, a whole number from 0 to 2^64 - 1 as typed: CLI11 alone took -1 and numbers past the
+/// range as the largest seed.
+inline CLI::Option* add_seed_option(CLI::App* cmd, std::uint64_t& seed, const std::string& description) {
+    return cmd->add_option("--seed", seed, description)
+        ->check(CLI::Validator(
+            [](std::string& text) {
+                std::uint64_t value = 0;
+                const char* end = text.data() + text.size();
+                const auto parsed = std::from_chars(text.data(), end, value);
+                return !text.empty() && parsed.ec == std::errc{} && parsed.ptr == end
+                           ? std::string()
+                           : "must be a whole number from 0 to 18446744073709551615, got " + text;
+            },
+            "SEED"));
 }
 
 /// Refuses a whole score matrix that would not fit in a few GiB: the commands that hold one

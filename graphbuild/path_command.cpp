@@ -96,14 +96,8 @@ void add_path_command(CLI::App& app) {
             sources.push_back(motion::clip_path(c, opts->graph, opts->clips_root));
         motion::refuse_clobbering(sources, {opts->out, opts->log});
         if (!opts->start_clip.empty()) {
-            const int index = start_clip_index(graph, opts->start_clip);
-            const auto node = std::find_if(graph.nodes.begin(), graph.nodes.end(), [&](const auto& n) {
-                return n.clip == index && n.frame >= opts->start_frame;
-            });
-            if (node == graph.nodes.end())
-                throw CLI::ValidationError("--start-frame",
-                                           "clip '" + opts->start_clip + "' has no node at or after it");
-            settings.start_node = static_cast<int>(node - graph.nodes.begin());
+            settings.start_node = start_node_index(graph, start_clip_index(graph, opts->start_clip),
+                                                   opts->start_clip, opts->start_frame);
         }
         Eigen::Vector2d goal{0, 0};
         if (!opts->goal.empty()) {

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "inputs.hpp"
 #include "motion_output.hpp"
+#include "options.hpp"
 
 namespace graphbuild {
 
@@ -24,7 +25,7 @@ void add_synth_command(CLI::App& app) {
     cmd->add_option("graph", opts->graph, "graph JSON written by build")->required();
     cmd->add_option("--seconds", s.seconds, "Length of the walk (default 10)")
         ->check(CLI::Range(1e-3, 86400.0));
-    cmd->add_option("--seed", s.seed, "Random seed; the same seed gives the same walk (default 1)");
+    add_seed_option(cmd, s.seed, "Random seed; the same seed gives the same walk (default 1)");
     cmd->add_option("--min-clip-seconds", s.min_clip_seconds,
                     "Play at least this long of a clip before the next transition (default 1)")
         ->check(CLI::Range(0.0, 3600.0));
@@ -56,6 +57,7 @@ void add_synth_command(CLI::App& app) {
         motion::refuse_clobbering(sources, {opts->out, opts->log});
         if (!opts->start_clip.empty()) {
             settings.start_clip = start_clip_index(graph, opts->start_clip);
+            start_node_index(graph, *settings.start_clip, opts->start_clip, settings.start_frame);
         }
         if (opts->fps == "source") {
             settings.fps = 1 / motion::load_bvh(sources[1]).frame_time;

@@ -257,9 +257,9 @@ synthesis_result synthesize(const motion_graph& g, const std::vector<clip>& clip
             return n.clip == *settings.start_clip && n.frame >= settings.start_frame;
         });
         if (first == g.nodes.end())
-            throw input_error("graph", "no node of clip " + std::to_string(*settings.start_clip) +
-                                           " at or after frame " + std::to_string(settings.start_frame) +
-                                           " to start from");
+            throw settings_error("start_frame", "clip '" + g.clips[*settings.start_clip].name +
+                                                    "' has no node at or after frame " +
+                                                    std::to_string(settings.start_frame) + " to start from");
         node = static_cast<int>(first - g.nodes.begin());
     }
     player.start(node, settings.keep_placement ? floor_alignment{} : player.origin_placement(node));

@@ -288,6 +288,10 @@ cli_test(synth_start_clip EXIT 0 NEEDS demo_graph ARGS synth ${work}/graph.json 
          --fps 60 --out ${work}/slow60.bvh FILE ${work}/slow60.bvh "Frames: 119\nFrame Time: 0.016666")
 cli_test(synth_unknown_start_clip EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --start-clip nowhere --out ${work}/never.bvh
          STDERR "graphbuild: error: --start-clip: no clip of the graph is named 'nowhere'\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(synth_start_frame_past_the_nodes EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --start-clip walk_slow --start-frame 100000 --out ${work}/never.bvh
+         STDERR "graphbuild: error: --start-frame: clip 'walk_slow' has no node at or after it\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(synth_negative_seed EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --seed -1 --out ${work}/never.bvh
+         STDERR "graphbuild: error: --seed: must be a whole number from 0 to 18446744073709551615, got -1\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(synth_bad_fps EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --fps fast --out ${work}/never.bvh
          STDERR "graphbuild: error: --fps: expected a number or 'source', found 'fast'\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(synth_log_is_graph EXIT 1 NEEDS demo_graph ARGS synth ${work}/graph.json --out ${work}/w.bvh --log ${work}/graph.json
