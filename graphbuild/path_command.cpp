@@ -61,6 +61,9 @@ void add_path_command(CLI::App& app) {
         ->check(CLI::Range(1e-3, 60.0));
     cmd->add_option("--max-expansions", s.max_expansions, "Edges one search may expand (default 150000)")
         ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+    cmd->add_option("--min-clip-seconds", s.min_clip_seconds,
+                    "Play at least this long of a clip after a transition before another (default 0)")
+        ->check(CLI::Range(0.0, 60.0));
     auto* start_clip = cmd->add_option("--start-clip", opts->start_clip,
                                        "Start in this clip (default: where the path is best begun)");
     cmd->add_option("--start-frame", opts->start_frame,
@@ -133,7 +136,7 @@ void add_path_command(CLI::App& app) {
                 {"max_expansions", "--max-expansions"}, {"final_facing", "--facing"},
                 {"start_facing", "--start-facing"},     {"facing_weight", "--facing-weight"},
                 {"goal_turn_radius", "--turn-radius"},  {"start_node", "--start-clip"},
-                {"steering_rate", "--steering"}};
+                {"steering_rate", "--steering"},        {"min_clip_seconds", "--min-clip-seconds"}};
             const auto option = option_of.find(e.field());
             throw motion::settings_error(option == option_of.end() ? e.field() : option->second, e.message());
         }

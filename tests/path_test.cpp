@@ -325,6 +325,47 @@ TEST_CASE("branch and bound finds the walk with the least error of every walk", 
     }
 }
 
+/// Transitions in `log` taken less than `frames` frames after the one before arrived, from a node
+/// that a clip edge leaves.
+int hurried_transitions(const motion::motion_graph& g, const motion::walk_log& log, int frames) {
+    int hurried = 0;
+    int in_clip = std::numeric_limits<int>::max() / 2;
+    for (const auto& s : log.segments) {
+        const auto& edge = g.edges[s.edge];
+        if (edge.kind == motion::edge_kind::clip) {
+            in_clip += s.output_end - s.output_begin;
+            continue;
+        }
+        const bool clip_goes_on = std::any_of(g.edges.begin(), g.edges.end(), [&](const auto& e) {
+            return e.from == edge.from && e.kind == motion::edge_kind::clip;
+        });
+        if (in_clip < frames && clip_goes_on) ++hurried;
+        in_clip = 0;
+    }
+    return hurried;
+}
+
+TEST_CASE("min_clip_seconds plays that much of a clip between transitions", "[path]") {
+    const auto& [clips, g] = turning_walks();
+    motion::path_settings settings;
+    settings.playing.foot_lock = false;
+    const motion::floor_path path = arc(1500, 25);
+    const int frames = static_cast<int>(std::lround(1.0 / clips.front().frame_time));
+    const auto free = motion::follow_path(g, clips, path, settings);
+    // Without the rule this path chains transitions: the rule has something to change.
+    REQUIRE(hurried_transitions(g, free.walk.log, frames) > 0);
+    settings.min_clip_seconds = 1;
+    const auto patient = motion::follow_path(g, clips, path, settings);
+    CHECK(hurried_transitions(g, patient.walk.log, frames) == 0);
+    CHECK(std::any_of(patient.walk.log.segments.begin(), patient.walk.log.segments.end(),
+                      [&](const auto& s) { return g.edges[s.edge].kind == motion::edge_kind::transition; }));
+    // It follows the path less closely (three clips: 71 and 105 cm on average), but it follows it.
+    INFO("free " << free.mean_distance << " cm, patient " << patient.mean_distance << " cm");
+    CHECK(patient.mean_distance < 2 * free.mean_distance);
+    settings.min_clip_seconds = -1;
+    CHECK_THROWS_AS(motion::follow_path(g, clips, path, settings), motion::settings_error);
+}
+
 TEST_CASE("searches commit a part and go on: the walk joins up, halts at the end, costs time in proportion",
           "[path]") {
     const auto& [clips, g] = turning_walks();

@@ -185,6 +185,9 @@ struct walk_state {
     Eigen::Vector2d last_pelvis{0, 0};  ///< where the pelvis is
     bool started = false;
     int frames = 0;
+    /// Frames played of the current clip since a transition arrived in it; at the start, as if
+    /// long in it.
+    int in_clip = std::numeric_limits<int>::max() / 2;
     turn_step turn{};  ///< the steering turn of each frame since the last choice
     /// The travel every heading_stride frames over the last half second, oldest first once
     /// full: the way the walk goes.
@@ -227,6 +230,7 @@ class path_searcher {
           path_(path),
           settings_(settings),
           out_(g.out_edges()),
+          min_clip_frames_(static_cast<int>(std::lround(settings.min_clip_seconds / frame_time))),
           facing_cost_(settings.facing_weight * unit * unit),
           frame_time_(frame_time),
           lookahead_(unit),
@@ -235,7 +239,12 @@ class path_searcher {
           most_off_tan_(std::tan(settings.steering_rate * settle_seconds)),
           steer_frames_(std::max(1, static_cast<int>(std::lround(steer_seconds / frame_time)))),
           heading_stride_(
-              std::max(1, static_cast<int>(std::lround(0.5 / frame_time / (walk_state::samples - 1))))) {}
+              std::max(1, static_cast<int>(std::lround(0.5 / frame_time / (walk_state::samples - 1))))) {
+        for (const auto& ways : out_)
+            has_clip_way_.push_back(std::any_of(ways.begin(), ways.end(), [&](int e) {
+                return graph_.edges[e].kind == edge_kind::clip && motions_[e].allowed;
+            }));
+    }
 
     std::uint64_t expansions() const { return expansions_; }
     /// Whether the last search stopped at max_expansions.
@@ -319,9 +328,19 @@ class path_searcher {
         if (graph_.edges[e].kind == edge_kind::transition) {
             next.placement = next.placement.after(m.moves);
             next.placing = floor_placement(next.placement);
+            next.in_clip = 0;
+        } else {
+            next.in_clip = state.in_clip + (next.frames - state.frames);
         }
         next.node = graph_.edges[e].to;
         return next;
+    }
+
+    /// Whether the walk at `state` may take edge `e`: a clip's edge, a transition after
+    /// min_clip_seconds in the clip, or one where the clip goes on no further (as synth plays).
+    bool may_take(const walk_state& state, int e) const {
+        return motions_[e].allowed && (graph_.edges[e].kind == edge_kind::clip ||
+                                       state.in_clip >= min_clip_frames_ || !has_clip_way_[state.node]);
     }
 
     /// The cost of ending a walk at `state`: how far it faces from the asked facing.
@@ -375,7 +394,7 @@ class path_searcher {
             std::optional<step> chosen;
             const bool seeded = edges.size() < seed.edges.size();
             for (const int e : out_[state.node]) {
-                if (!motions_[e].allowed || (seeded && e != seed.edges[edges.size()]) || budget_ == 0)
+                if (!may_take(state, e) || (seeded && e != seed.edges[edges.size()]) || budget_ == 0)
                     continue;
                 --budget_;
                 ++expansions_;
@@ -404,7 +423,7 @@ class path_searcher {
         steps.clear();
         for (std::size_t k = 0; k < from.size(); ++k) {
             for (const int e : out_[from[k].node]) {
-                if (!motions_[e].allowed) continue;
+                if (!may_take(from[k], e)) continue;
                 if (budget_ == 0) break;
                 --budget_;
                 ++expansions_;
@@ -440,6 +459,8 @@ class path_searcher {
     const arc_path& path_;
     const path_settings& settings_;
     std::vector<std::vector<int>> out_;
+    std::vector<bool> has_clip_way_;  ///< per node: whether an allowed clip edge leaves it
+    int min_clip_frames_ = 0;
     /// descend's ways out of a node, and the order to try them in, per depth.
     struct level {
         std::vector<step> steps;
@@ -510,6 +531,8 @@ void path_settings::validate() const {
     require(std::isfinite(commit_seconds) && commit_seconds > 0 && commit_seconds <= horizon_seconds,
             "commit_seconds", "in (0, the horizon]");
     require(max_expansions >= 1, "max_expansions", "at least 1");
+    require(std::isfinite(min_clip_seconds) && min_clip_seconds >= 0 && min_clip_seconds <= 60,
+            "min_clip_seconds", "in [0, 60]");
     require(!start_node || *start_node >= 0, "start_node", "a node's index");
     require(!final_facing || std::isfinite(*final_facing), "final_facing", "a finite angle");
     require(!start_facing || std::isfinite(*start_facing), "start_facing", "a finite angle");

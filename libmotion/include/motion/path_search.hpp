@@ -32,6 +32,11 @@ struct path_settings {
     double commit_seconds = 0.5;
     /// A search stops after expanding this many edges and keeps the best walk it has. >= 1.
     std::uint64_t max_expansions = 150'000;
+    /// Play at least this long of a clip after a transition arrives in it before taking another,
+    /// where the clip goes on (as synth's min_clip_seconds): a walk then plays its clips, not a
+    /// chain of blends. In [0, 60]; 0 (the default, the closest following: docs/path.md measures
+    /// the trade): transitions may follow each other at once.
+    double min_clip_seconds = 0;
     /// Start at this node; none: the node whose best walk over the first horizon fits the path best.
     std::optional<int> start_node;
     /// Start travelling this way, radians about the vertical from +Z toward +X; none: along the
