@@ -71,7 +71,11 @@ void add_evaluate_command(CLI::App& app) {
         const auto row = [&](const char* name, double walk_value, std::optional<double> ref,
                              const char* unit) {
             std::printf("%-30s %12.4g %s", name, walk_value, unit);
-            if (ref) std::printf("   (reference %.4g, x %.2f)", *ref, *ref > 0 ? walk_value / *ref : 0.0);
+            // A ratio to a reference of 0 (no hitches in the clips) would say nothing.
+            if (ref && *ref > 0)
+                std::printf("   (reference %.4g, x %.2f)", *ref, walk_value / *ref);
+            else if (ref)
+                std::printf("   (reference %.4g)", *ref);
             std::printf("\n");
         };
         const auto of = [&](double motion::quality_measures::*field) -> std::optional<double> {

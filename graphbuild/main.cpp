@@ -62,6 +62,19 @@ int main(int argc, char** argv) {
     graphbuild::add_experiment_command(app);
     graphbuild::add_view_command(app);
     try {
+        // CLI11 takes a mistyped command for a missing one ("A subcommand is required").
+        if (argc > 1 && argv[1][0] != '-') {
+            try {
+                app.get_subcommand(argv[1]);
+            } catch (const CLI::OptionNotFound&) {
+                std::string commands;
+                for (const auto* command : app.get_subcommands([](const CLI::App*) { return true; }))
+                    commands += (commands.empty() ? "" : ", ") + command->get_name();
+                throw CLI::ExtrasError(
+                    "unknown command '" + std::string(argv[1]) + "'; the commands are " + commands,
+                    CLI::ExitCodes::ExtrasError);
+            }
+        }
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
         return app.exit(e);  // --help, --version
