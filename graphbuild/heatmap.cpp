@@ -210,6 +210,7 @@ struct layout {
     int per_cell = 1, row_frames = 0, column_frames = 0;
     double below = 0, bar_labels = 0;  ///< the column labels' height, the colour bar labels' width
     double left = 0, top = 0, plot_width = 0, plot_height = 0, bar_left = 0, bar_height = 0;
+    double row_title_centre = 0;  ///< of the rows' title, which stands vertically left of the plot
     double legend_top = 0;
     int width = 0, height = 0;
 };
@@ -273,7 +274,13 @@ layout lay_out(const heatmap_figure& f, int per_cell, int row_frames, int column
     const double title_width = measure.width(f.title, heading_size, true);
     l.width = static_cast<int>(std::ceil(
         std::max({l.left + l.plot_width + right, l.left + legend_width + 12, l.left + title_width + 12})));
-    l.height = static_cast<int>(std::ceil(std::max(axis_bottom + legend_height, l.top + l.bar_height + 14)));
+    // The rows' title stands beside the plot's middle, moved (and the figure made taller) where the
+    // plot is shorter than the title: a run's few frames against a long walk.
+    const double row_title = measure.width(f.rows.title, title_size);
+    l.height = static_cast<int>(std::ceil(
+        std::max({axis_bottom + legend_height, l.top + l.bar_height + 14, l.top + row_title + 14})));
+    l.row_title_centre =
+        std::clamp(l.top + l.plot_height / 2, l.top + row_title / 2, l.height - 14 - row_title / 2);
     return l;
 }
 
@@ -416,7 +423,7 @@ void draw(cairo_t* cr, const heatmap_figure& f, const layout& l, const colour_ma
     cairo_set_line_width(cr, 1);
     cairo_stroke(cr);
     p.text(f.columns.title, l.left + l.plot_width / 2, bottom + l.below + 8, 0.5, 0, title_size, black);
-    p.text(f.rows.title, 12, l.top + l.plot_height / 2, 0.5, 0, title_size, black, false, -M_PI / 2);
+    p.text(f.rows.title, 12, l.row_title_centre, 0.5, 0, title_size, black, false, -M_PI / 2);
 
     // The colour bar, top the highest value, and its ticks.
     cairo_pattern_t* ramp = cairo_pattern_create_linear(0, l.top + l.bar_height, 0, l.top);
