@@ -32,12 +32,18 @@ std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& in
         if (input.starts_with('@')) {
             const std::filesystem::path list = input.substr(1);
             std::istringstream lines(motion::read_text_file(list));
-            int count = 0;
+            int count = 0, number = 0;
             for (std::string line; std::getline(lines, line);) {
+                ++number;
                 if (!line.empty() && line.back() == '\r') line.pop_back();
                 if (line.empty() || line.front() == '#') continue;
                 const std::filesystem::path path(line);
                 files.push_back(path.is_absolute() ? path : list.parent_path() / path);
+                // Named here, with the list's line: read later, it would be a file out of nowhere.
+                std::error_code error;
+                if (!std::filesystem::exists(files.back(), error))
+                    throw motion::input_error(list.string(), number, 1,
+                                              files.back().string() + ": no such file");
                 ++count;
             }
             if (count == 0) throw motion::input_error(list.string(), "lists no files");

@@ -15,7 +15,8 @@ namespace graphbuild {
 /// The BVH files that `inputs` name, in order: a file as given; a folder, every .bvh below it
 /// (sorted); `@LIST`, the paths in file LIST, one per line (relative ones to LIST's folder; blank
 /// lines and lines starting with # left out). Throws motion::input_error for a folder without
-/// .bvh files, a list that cannot be read, or no files at all.
+/// .bvh files, a list that cannot be read or names a file that is not there (with its line), or
+/// no files at all.
 std::vector<std::filesystem::path> clip_files(const std::vector<std::string>& inputs);
 
 /// `files` by the name each one's clip goes by (`name_of`), refusing, naming both, a file given

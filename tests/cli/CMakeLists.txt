@@ -259,6 +259,9 @@ cli_test(fit_no_terms EXIT 2 NEEDS demo_votes ARGS fit --clips ${demo}/walk_norm
 file(WRITE ${work}/clips.txt "# two of the demo walks\ndemo/walk_normal.bvh\n\ndemo/walk_slow.bvh\n")
 cli_test(info_clip_list EXIT 0 NEEDS demo_walks ARGS info --json @${work}/clips.txt
          STDOUT "\"name\": \"walk_normal\",.*\"name\": \"walk_slow\",")
+file(WRITE ${work}/clips_missing.txt "demo/walk_normal.bvh\n# gone:\ndemo/walk_gone.bvh\n")
+cli_test(clip_list_missing_file EXIT 1 NEEDS demo_walks ARGS info @${work}/clips_missing.txt
+         STDERR "graphbuild: error: ${work}/clips_missing.txt:3:1: ${work}/demo/walk_gone.bvh: no such file")
 file(MAKE_DIRECTORY ${work}/again)
 file(COPY ${data}/walk_styles/bandai_namco_1/dataset-1_walk_active_001.bvh DESTINATION ${work}/again)
 cli_test(distances_same_base_name EXIT 1 ARGS distances ${bandai} ${work}/again/dataset-1_walk_active_001.bvh
