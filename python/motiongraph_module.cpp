@@ -83,7 +83,18 @@ void apply_settings(py::object settings, const py::kwargs& kwargs, const char* f
         if (!py::hasattr(settings, name.c_str()))
             throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + name +
                                  "'");
-        settings.attr(name.c_str()) = value;
+        try {
+            settings.attr(name.c_str()) = value;
+        } catch (py::error_already_set& e) {
+            // pybind11's own words list the setter's C++ signature, not the argument.
+            if (!e.matches(PyExc_TypeError)) throw;
+            const py::object now = settings.attr(name.c_str());
+            const std::string expected =
+                now.is_none() ? "a number or None" : std::string(py::str(now.get_type().attr("__name__")));
+            const std::string given = py::str(value.get_type().attr("__name__"));
+            throw py::type_error(std::string(function) + "(): " + name + " must be " + expected + ", not " +
+                                 given);
+        }
     }
 }
 
@@ -207,7 +218,8 @@ PYBIND11_MODULE(motiongraph, m) {
             "frames x points x 3: local translations from the parent, file units; a copy, set it whole")
         .def("__repr__", [](const motion::clip& c) {
             return "<Clip '" + c.name + "': " + std::to_string(c.frames) + " frames at " +
-                   std::to_string(c.fps()) + " fps, " + std::to_string(c.points()) + " points>";
+                   std::string(py::str("{:.6g}").format(c.fps())) + " fps, " + std::to_string(c.points()) +
+                   " points>";
         });
     m.def("load_bvh", &motion::load_bvh, "path"_a, "Reads a BVH file; the clip's name is the file's stem.");
     m.def(

@@ -63,13 +63,14 @@ inline std::string read_three_js(const std::filesystem::path& path) {
 }
 
 /// Writes a page into `folder` (made if missing): its own files (name, text), three.js, and
-/// motions.js setting `window.<variable>` to `data`. All or nothing (output_files); throws
-/// input_error naming a folder that cannot be made.
+/// motions.js setting `window.<variable>` to `data`. All or nothing (output_files; a folder it
+/// made is removed again when the files fail); throws input_error naming a folder that cannot be
+/// made.
 template <class Files>
 void write_page_folder(const std::filesystem::path& folder, const Files& files, const std::string& three,
                        std::string_view variable, const nlohmann::ordered_json& data) {
     std::error_code error;
-    std::filesystem::create_directories(folder, error);
+    const bool made = std::filesystem::create_directories(folder, error);
     if (error || !std::filesystem::is_directory(folder))
         throw input_error(folder.string(), "cannot be made a folder for the page" +
                                                (error ? " (" + error.message() + ")" : std::string()));
@@ -79,7 +80,13 @@ void write_page_folder(const std::filesystem::path& folder, const Files& files, 
     outputs.add(folder / "three.min.js", [&](std::ostream& out) { out << three; });
     outputs.add(folder / "motions.js",
                 [&](std::ostream& out) { out << "window." << variable << " = " << data.dump() << ";\n"; });
-    outputs.commit();
+    try {
+        outputs.commit();
+    } catch (...) {
+        // Only the folder itself: create_directories may have made its parents too, left as they are.
+        if (made) std::filesystem::remove(folder, error);
+        throw;
+    }
 }
 
 /// To a thousandth of the length unit: the pages' files stay small.

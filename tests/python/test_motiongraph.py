@@ -35,6 +35,7 @@ def test_clips_hold_the_skeleton_and_the_channels_as_arrays():
     clip = mg.load_bvh(CMU)
     assert (clip.name, clip.frames, len(clip.joints)) == ("131_02", 1247, 38)
     assert clip.fps == pytest.approx(120, rel=1e-4)
+    assert repr(clip) == f"<Clip '131_02': 1247 frames at {clip.fps:.6g} fps, 38 points>"
     assert clip.rotations.shape == (1247, 38, 4) and clip.rotations.dtype == np.float64
     assert clip.translations.shape == (1247, 38, 3)
     assert clip.offsets.shape == (38, 3)
@@ -214,6 +215,10 @@ def test_a_graph_built_in_python_is_graphbuild_builds(tmp_path):
     assert graph.coverage_percent > 50
     with pytest.raises(TypeError, match="unexpected keyword argument 'blend_second'"):
         mg.build_graph(clips, blend_second=0.3)
+    with pytest.raises(TypeError, match=r"^build_graph\(\): blend_seconds must be float, not str$"):
+        mg.build_graph(clips, blend_seconds="long")
+    with pytest.raises(TypeError, match=r"^build_graph\(\): cap_per_pair must be a number or None, not str$"):
+        mg.build_graph(clips, cap_per_pair="3")
     with pytest.raises(mg.SettingsError) as error:
         mg.build_graph(clips, blend_seconds=-1)
     assert error.value.field == "blend_seconds"
