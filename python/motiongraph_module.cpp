@@ -98,6 +98,18 @@ void apply_settings(py::object settings, const py::kwargs& kwargs, const char* f
     }
 }
 
+/// "<Type field=value, ...>" over the type's properties, in the order they were bound.
+std::string properties_repr(const py::object& self) {
+    const py::object type = py::type::of(self);
+    std::string fields;
+    for (const auto& [key, value] : py::dict(type.attr("__dict__"))) {
+        if (!py::isinstance(value, py::module_::import("builtins").attr("property"))) continue;
+        const std::string name = py::str(key);
+        fields += (fields.empty() ? "" : ", ") + name + "=" + std::string(py::repr(self.attr(name.c_str())));
+    }
+    return "<" + std::string(py::str(type.attr("__name__"))) + " " + fields + ">";
+}
+
 motion::metric metric_or_default(const std::optional<motion::metric>& m) {
     return m ? *m : motion::default_metric();
 }
@@ -447,6 +459,7 @@ PYBIND11_MODULE(motiongraph, m) {
         .def_readwrite("island_seconds", &motion::graph_build_settings::island_seconds)
         .def_readwrite("min_coverage", &motion::graph_build_settings::min_coverage)
         .def_readwrite("threads", &motion::graph_build_settings::threads)
+        .def("__repr__", &properties_repr)
         .def("validate", &motion::graph_build_settings::validate,
              "Raises SettingsError naming a field out of range.");
 
