@@ -45,7 +45,7 @@ void add_period_command(CLI::App& app) {
     cmd->add_option("--loop-out", opts->loop_out,
                     "Write one period as a looping clip, its seam blended: BVH, or glTF (.glb, .gltf)");
     cmd->add_option("--seam-seconds", opts->seam_seconds, "Length of the loop's blended seam (default 0.2)")
-        ->check(CLI::Range(0.0, 60.0));
+        ->check(number_in(0.0, 60.0));
     add_gltf_options(cmd, opts->gltf);
     cmd->callback([opts] {
         motion::refuse_clobbering({opts->file, opts->metric}, {opts->loop_out});
@@ -90,7 +90,7 @@ void add_compare_command(CLI::App& app) {
     cmd->add_option("b", opts->b, "BVH file B")->required();
     cmd->add_option("--metric", opts->metric, "metric.json (default: the built-in metric)");
     cmd->add_option("--slope-limit", opts->slope_limit, "Slope limit of the blending curve (default 2)")
-        ->check(CLI::Range(1, 1000));
+        ->check(number_in(1, 1000));
     cmd->add_flag("--json", opts->json, "Print JSON");
     cmd->add_option("--png", opts->png, "Draw the periods' comparison grid with the curve on it");
     cmd->add_option("--svg", opts->svg, "The same drawing as SVG");
@@ -155,7 +155,7 @@ void add_distances_command(CLI::App& app) {
     cmd->add_option("--svg", opts->svg, "The same drawing as SVG");
     cmd->add_flag("--json", opts->json, "Print JSON");
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
-        ->check(CLI::Range(0, 4096));
+        ->check(number_in(0, 4096));
     cmd->callback([opts] {
         // Under mpirun every rank reads the clips and compares its share of the pairs; rank 0 writes.
         motion::process_group& group = job_group();

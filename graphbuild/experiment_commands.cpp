@@ -84,9 +84,7 @@ void add_design_command(CLI::App& app) {
         "design", "Plan a perceptual experiment: trials of four clips, each pair shown about equally often");
     cmd->add_option("--clips", opts->clips, "Clip names, or BVH files (named by their base names)")
         ->required();
-    cmd->add_option("--trials", opts->trials, "Number of trials")
-        ->required()
-        ->check(CLI::Range(1, 1'000'000));
+    cmd->add_option("--trials", opts->trials, "Number of trials")->required()->check(number_in(1, 1'000'000));
     add_seed_option(cmd, opts->seed, "Random seed (default 1)");
     cmd->add_option("--out", opts->out, "The plan (a votes file with no choices yet)")->required();
     cmd->callback([opts] {
@@ -142,7 +140,7 @@ void add_simulate_command(CLI::App& app) {
     cmd->add_option("--plan", opts->plan, "The plan from design")->required();
     cmd->add_option("--clips", opts->clips, "The plan's clips as BVH files")->required();
     cmd->add_option("--noise", opts->noise, "Gaussian noise added to each pair's distance (default 0)")
-        ->check(CLI::Range(0.0, 1e6));
+        ->check(number_in(0.0, 1e6));
     add_seed_option(cmd, opts->seed, "Random seed (default 1)");
     cmd->add_option("--out", opts->out, "The votes file to write")->required();
     cmd->callback([opts] {
@@ -185,15 +183,15 @@ void add_fit_command(CLI::App& app) {
         ->check(CLI::IsMember({"votes", "table"}));
     cmd->add_option("--rounds", opts->rounds,
                     "Fits per measure, each with the blending curves of the one before (default 3)")
-        ->check(CLI::Range(1, 20));
+        ->check(number_in(1, 20));
     cmd->add_option("--starts", opts->starts, "Random starts per measure (default 1000)")
-        ->check(CLI::Range(1, 1'000'000));
+        ->check(number_in(1, 1'000'000));
     cmd->add_option("--folds", opts->folds,
                     "Folds of the trials for the held-out measures (default 5; 0: none)")
-        ->check(CLI::Range(0, 100));
+        ->check(number_in(0, 100));
     add_seed_option(cmd, opts->seed, "Random seed (default 1)");
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
-        ->check(CLI::Range(0, 4096));
+        ->check(number_in(0, 4096));
     cmd->add_option("--out", opts->out, "The best fit as metric.json")->required();
     cmd->add_option("--report", opts->report, "Write the report (every measure fitted) as JSON");
     cmd->callback([opts] {
@@ -284,9 +282,9 @@ void add_experiment_command(CLI::App& app) {
         ->required();
     cmd->add_option("--break-every", opts->page.break_every,
                     "A break after every N trials (default 20; 0: none)")
-        ->check(CLI::Range(0, 100000));
+        ->check(number_in(0, 100000));
     cmd->add_option("--fps", opts->page.fps, "The rate the walks play at (default 30)")
-        ->check(CLI::Range(1.0, 240.0));
+        ->check(number_in(1.0, 240.0));
     cmd->add_option("--three", opts->three,
                     "three.js to copy into the page (default " + opts->page.three_js.string() +
                         ", Debian's libjs-three)");

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 
 namespace graphbuild {
 
@@ -24,7 +25,7 @@ void add_fk_command(CLI::App& app) {
     cmd->add_option("--start", opts->start, "First frame (default 0)")->check(CLI::NonNegativeNumber);
     cmd->add_option("--end", opts->end, "One past the last frame (default: all frames)")
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--stride", opts->stride, "Frame step (default 1)")->check(CLI::Range(1, 1'000'000'000));
+    cmd->add_option("--stride", opts->stride, "Frame step (default 1)")->check(number_in(1, 1'000'000'000));
     cmd->add_option("--out", opts->out, "Write to this file instead of standard output (- too)");
     cmd->callback([opts] {
         if (opts->end && *opts->end < opts->start)

@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "job.hpp"
+#include "options.hpp"
 
 #ifndef MOTIONGRAPH_VERSION
 #define MOTIONGRAPH_VERSION "unknown"
@@ -38,10 +39,10 @@ int main(int argc, char** argv) {
     auto& limits = motion::process_input_limits();
     std::uint64_t max_file_mb = limits.max_file_bytes >> 20;
     app.add_option("--max-file-mb", max_file_mb, "Largest input file read, MiB (default 512)")
-        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 24));
+        ->check(graphbuild::number_in(std::uint64_t{1}, std::uint64_t{1} << 24));
     app.add_option("--max-frames", limits.max_frames,
                    "Most frames of a clip, as read and after resampling (default 1000000)")
-        ->check(CLI::Range(1, 100'000'000));
+        ->check(graphbuild::number_in(1, 100'000'000));
     app.parse_complete_callback([&] { limits.max_file_bytes = max_file_mb << 20; });
     graphbuild::add_info_command(app);
     graphbuild::add_fk_command(app);

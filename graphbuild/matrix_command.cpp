@@ -45,9 +45,9 @@ void add_matrix_command(CLI::App& app) {
     cmd->add_option("--png", opts->png, "Write a heatmap with the local minima marked");
     cmd->add_option("--svg", opts->svg, "The same heatmap as SVG");
     cmd->add_option("--radius", opts->radius, "Neighbourhood radius of a local minimum (default 1: 3 x 3)")
-        ->check(CLI::Range(1, 1000));
+        ->check(number_in(1, 1000));
     cmd->add_option("--threads", opts->threads, "Worker threads (default: all cores)")
-        ->check(CLI::Range(0, 4096));
+        ->check(number_in(0, 4096));
     cmd->footer("Without --csv, --png or --svg the CSV goes to standard output.");
     cmd->callback([opts] {
         motion::refuse_clobbering({opts->a, opts->b, opts->metric}, {opts->csv, opts->png, opts->svg});

@@ -8,12 +8,30 @@
 #include <motion/input_error.hpp>
 #include <motion/metric.hpp>
 #include <string>
+#include <type_traits>
 
 namespace graphbuild {
 
 /// The metric from --metric, or the built-in default when the option is empty.
 inline motion::metric metric_from_option(const std::string& path) {
     return path.empty() ? motion::default_metric() : motion::load_metric(path);
+}
+
+/// Numbers in [low, high] of the option's type (T: int, std::uint64_t or double), as CLI::Range,
+/// whose message for a text that is no number at all ("Value abc not in range") hid that.
+template <class T>
+CLI::Validator number_in(T low, T high) {
+    const std::string range = "[" + CLI::detail::to_string(low) + ", " + CLI::detail::to_string(high) + "]";
+    return CLI::Validator(
+        [low, high, range](std::string& text) {
+            T value{};
+            if (!CLI::detail::lexical_cast(text, value))
+                return std::string(std::is_integral_v<T> ? "expected a whole number in "
+                                                         : "expected a number in ") +
+                       range + ", got " + text;
+            return value >= low && value <= high ? std::string() : "must be in " + range + ", got " + text;
+        },
+        range);
 }
 
 /// --seed, a whole number from 0 to 2^64 - 1 as typed: CLI11 alone took -1 and numbers past the

@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "inputs.hpp"
 #include "motion_output.hpp"
+#include "options.hpp"
 
 namespace graphbuild {
 
@@ -44,31 +45,31 @@ void add_path_command(CLI::App& app) {
     cmd->add_option(
            "--facing-weight", s.facing_weight,
            "With --facing: path error, in leg lengths², that a radian² of facing off costs (default 1)")
-        ->check(CLI::Range(0.0, 1e12))
+        ->check(number_in(0.0, 1e12))
         ->needs(facing);
     cmd->add_option("--turn-radius", s.goal_turn_radius,
                     "With --goal: the radius of the first turn, in length units (default 1)")
-        ->check(CLI::Range(1e-3, 100.0))
+        ->check(number_in(1e-3, 100.0))
         ->needs(goal_option);
     cmd->add_option("--steering", opts->steering_degrees,
                     "Degrees per second the walk may turn beyond its clips toward the path; 0: none "
                     "(default 11.5)")
-        ->check(CLI::Range(0.0, 57.29));
+        ->check(number_in(0.0, 57.29));
     cmd->add_option("--only", opts->only, "Play only clips whose names match this glob, e.g. 'walk*'");
     cmd->add_option("--horizon", s.horizon_seconds, "Seconds each search looks ahead (default 4)")
-        ->check(CLI::Range(1e-3, 60.0));
+        ->check(number_in(1e-3, 60.0));
     cmd->add_option("--commit", s.commit_seconds, "Seconds of each search's best walk kept (default 0.5)")
-        ->check(CLI::Range(1e-3, 60.0));
+        ->check(number_in(1e-3, 60.0));
     cmd->add_option("--max-expansions", s.max_expansions, "Edges one search may expand (default 150000)")
-        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+        ->check(number_in(std::uint64_t{1}, std::uint64_t{1} << 40));
     cmd->add_option("--min-clip-seconds", s.min_clip_seconds,
                     "Play at least this long of a clip after a transition before another (default 0)")
-        ->check(CLI::Range(0.0, 60.0));
+        ->check(number_in(0.0, 60.0));
     auto* start_clip = cmd->add_option("--start-clip", opts->start_clip,
                                        "Start in this clip (default: where the path is best begun)");
     cmd->add_option("--start-frame", opts->start_frame,
                     "With --start-clip: its first node at or after this frame")
-        ->check(CLI::Range(0, 100'000'000))
+        ->check(number_in(0, 100'000'000))
         ->needs(start_clip);
     cmd->add_flag("--no-foot-lock", opts->no_foot_lock, "Leave planted feet as the blends put them");
     cmd->add_option("--clips-root", opts->clips_root, "Read the graph's clips from this folder");
@@ -83,13 +84,7 @@ void add_path_command(CLI::App& app) {
         settings.playing.foot_lock = !opts->no_foot_lock;
         settings.only = opts->only;
         if (opts->facing_degrees) settings.final_facing = *opts->facing_degrees * std::numbers::pi / 180;
-        if (opts->steering_degrees) {
-            // CLI::Range lets NaN through, and validate() would name it in radians.
-            if (std::isnan(*opts->steering_degrees))
-                throw CLI::ValidationError("--steering",
-                                           "expected degrees a second in [0, 57.29], found nan");
-            settings.steering_rate = *opts->steering_degrees * std::numbers::pi / 180;
-        }
+        if (opts->steering_degrees) settings.steering_rate = *opts->steering_degrees * std::numbers::pi / 180;
         if (opts->start_facing_degrees)
             settings.start_facing = *opts->start_facing_degrees * std::numbers::pi / 180;
         motion::refuse_clobbering({opts->graph, opts->path}, {opts->out, opts->log});

@@ -24,16 +24,16 @@ void add_synth_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("synth", "Walk the motion graph at random and write the motion as BVH");
     cmd->add_option("graph", opts->graph, "graph JSON written by build")->required();
     cmd->add_option("--seconds", s.seconds, "Length of the walk (default 10)")
-        ->check(CLI::Range(1e-3, 86400.0));
+        ->check(number_in(1e-3, 86400.0));
     add_seed_option(cmd, s.seed, "Random seed; the same seed gives the same walk (default 1)");
     cmd->add_option("--min-clip-seconds", s.min_clip_seconds,
                     "Play at least this long of a clip before the next transition (default 1)")
-        ->check(CLI::Range(0.0, 3600.0));
+        ->check(number_in(0.0, 3600.0));
     cmd->add_option("--start-clip", opts->start_clip,
                     "Start in the clip of this name (default: where the seed says)");
     cmd->add_option("--start-frame", s.start_frame,
                     "With --start-clip: from its first node at or after this frame")
-        ->check(CLI::Range(0, 100'000'000));
+        ->check(number_in(0, 100'000'000));
     cmd->add_flag("--keep-placement", s.keep_placement,
                   "Start where the first clip stands in its file (default: at the origin, facing +Z)");
     cmd->add_flag("--no-foot-lock", opts->no_foot_lock, "Leave planted feet as the blends put them");

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "inputs.hpp"
+#include "options.hpp"
 
 namespace graphbuild {
 
@@ -31,7 +32,7 @@ void add_view_command(CLI::App& app) {
     cmd->add_option("--out", opts->out, "The page's folder (made if missing; open its index.html)")
         ->required();
     cmd->add_option("--fps", opts->page.fps, "The rate the motions are drawn at (default 30)")
-        ->check(CLI::Range(1.0, 240.0));
+        ->check(number_in(1.0, 240.0));
     cmd->add_option("--three", opts->three,
                     "three.js to copy into the page (default " + opts->page.three_js.string() +
                         ", Debian's libjs-three)");

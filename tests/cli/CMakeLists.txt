@@ -55,7 +55,7 @@ cli_test(fk_json EXIT 0 ARGS fk ${bandai} --start 10 --end 16 --stride 3
 cli_test(fk_out EXIT 0 ARGS fk ${bandai} --end 2 --out ${work}/fk.json FILE ${work}/fk.json "\"frame_indices\":\\[0,1\\]")
 cli_test(fk_bad_frame EXIT 1 ARGS fk ${work}/bad_frame.bvh --out ${work}/fk_bad.json NO_FILE ${work}/fk_bad.json
          STDERR "graphbuild: error: ${work}/bad_frame.bvh:15:1: frame 1 has 2 values, expected 3")
-cli_test(fk_bad_stride EXIT 2 ARGS fk ${bandai} --stride 0 STDERR_MATCHES "^graphbuild: error: --stride: Value 0 not in range")
+cli_test(fk_bad_stride EXIT 2 ARGS fk ${bandai} --stride 0 STDERR_MATCHES "^graphbuild: error: --stride: must be in \\[1, 1000000000\\], got 0\n")
 
 cli_test(export_gltf EXIT 0 ARGS export ${bandai} --out ${work}/walk.gltf
          FILE ${work}/walk.gltf "\"version\": \"2.0\".*\"name\": \"Hips\"")
@@ -174,7 +174,7 @@ cli_test(view_log_needs_graph EXIT 2 NEEDS demo_walks ARGS view ${demo}/walk_nor
 cli_test(view_not_three EXIT 1 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh --three ${bandai} --out ${work}/never_view
          STDERR "graphbuild: error: ${bandai}: is not three.js (no THREE in it)" NO_FILE ${work}/never_view)
 cli_test(view_bad_fps EXIT 2 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh --fps nan --out ${work}/never_view
-         STDERR "graphbuild: error: --fps: must be in [1, 240]" NO_FILE ${work}/never_view)
+         STDERR "graphbuild: error: --fps: must be in [1, 240], got nan\n(graphbuild --help, or graphbuild COMMAND --help)" NO_FILE ${work}/never_view)
 cli_test(view_page EXIT 0 NEEDS demo_walks ARGS view ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh --out ${work}/view
          STDERR_MATCHES "^viewer written: open .*/view/index.html in a browser \\(2 motions\\)"
          FILE ${work}/view/motions.js "^window.VIEWER = \\{\"fps\":30.0,\"motions\":\\[\\{\"name\":\"walk_normal\"")
@@ -201,7 +201,7 @@ cli_test(fit_table_rounds EXIT 0 NEEDS demo_votes ARGS fit --clips ${demo}/walk_
 cli_test(fit_bad_objective EXIT 2 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json
          --objective likelihood --out ${work}/never.json NO_FILE ${work}/never.json STDERR_MATCHES "^graphbuild: error: --objective: likelihood not in")
 cli_test(fit_zero_rounds EXIT 2 NEEDS demo_votes ARGS fit --clips ${demo}/walk_normal.bvh --votes ${work}/votes.json
-         --rounds 0 --out ${work}/never.json NO_FILE ${work}/never.json STDERR_MATCHES "^graphbuild: error: --rounds: Value 0 not in range")
+         --rounds 0 --out ${work}/never.json NO_FILE ${work}/never.json STDERR_MATCHES "^graphbuild: error: --rounds: must be in \\[1, 20\\], got 0\n")
 set(demo_walks_5 ${demo}/walk_normal.bvh ${demo}/walk_brisk.bvh ${demo}/walk_slow.bvh ${demo}/walk_turn_left.bvh ${demo}/walk_turn_right.bvh)
 cli_test(experiment_page EXIT 0 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
          --out ${work}/page FILE ${work}/page/motions.js "^window\\.EXPERIMENT = \\{\"id\":\"[0-9a-f]+\",\"break_every\":20,")
@@ -217,7 +217,7 @@ cli_test(experiment_not_three EXIT 1 NEEDS demo_plan ARGS experiment --plan ${wo
 cli_test(experiment_out_not_a_folder EXIT 1 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
          --out /dev/null STDERR "graphbuild: error: /dev/null: cannot be made a folder for the page (Not a directory)")
 cli_test(experiment_bad_break EXIT 2 NEEDS demo_plan ARGS experiment --plan ${work}/plan.json --clips ${demo_walks_5}
-         --break-every -1 --out ${work}/never_page4 STDERR_MATCHES "^graphbuild: error: --break-every: Value -1 not in range")
+         --break-every -1 --out ${work}/never_page4 STDERR_MATCHES "^graphbuild: error: --break-every: must be in \\[0, 100000\\], got -1\n")
 cli_test(fitted_metric_scores EXIT 0 NEEDS demo_fit ARGS matrix ${demo}/walk_normal.bvh --metric ${work}/fitted.json --csv ${work}/fitted.csv
          FILE ${work}/fitted.csv "^[0-9.e+-]+,[0-9.e+-]+,")
 file(WRITE ${work}/bad_votes.json "{\"clips\": [\"a\", \"b\", \"c\", \"d\"], \"trials\": [{\"shown\": [\"a\", \"b\", \"c\", \"d\"], \"chosen\": [\"a\", \"x\"]}]}")
@@ -294,6 +294,8 @@ cli_test(synth_unknown_start_clip EXIT 2 NEEDS demo_graph ARGS synth ${work}/gra
          STDERR "graphbuild: error: --start-clip: no clip of the graph is named 'nowhere'\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(synth_start_frame_past_the_nodes EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --start-clip walk_slow --start-frame 100000 --out ${work}/never.bvh
          STDERR "graphbuild: error: --start-frame: clip 'walk_slow' has no node at or after it\n(graphbuild --help, or graphbuild COMMAND --help)")
+cli_test(synth_seconds_not_a_number EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --seconds abc --out ${work}/never.bvh
+         STDERR "graphbuild: error: --seconds: expected a number in [0.001, 86400], got abc\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(synth_negative_seed EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --seed -1 --out ${work}/never.bvh
          STDERR "graphbuild: error: --seed: must be a whole number from 0 to 18446744073709551615, got -1\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(synth_bad_fps EXIT 2 NEEDS demo_graph ARGS synth ${work}/graph.json --fps fast --out ${work}/never.bvh
@@ -345,9 +347,9 @@ cli_test(path_commit_past_horizon EXIT 2 NEEDS demo_graph ARGS path ${work}/grap
          STDERR "graphbuild: error: --commit: must be in (0, the horizon]")
 cli_test(path_steering_nan EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --steering nan --out ${work}/never.bvh
          NO_FILE ${work}/never.bvh
-         STDERR "graphbuild: error: --steering: expected degrees a second in [0, 57.29], found nan\n(graphbuild --help, or graphbuild COMMAND --help)")
+         STDERR "graphbuild: error: --steering: must be in [0, 57.29], got nan\n(graphbuild --help, or graphbuild COMMAND --help)")
 cli_test(path_steering_too_fast EXIT 2 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --steering 90 --out ${work}/never.bvh
-         NO_FILE ${work}/never.bvh STDERR_MATCHES "^graphbuild: error: --steering: Value 90 not in range")
+         NO_FILE ${work}/never.bvh STDERR_MATCHES "^graphbuild: error: --steering: must be in \\[0, 57.29\\], got 90\n")
 cli_test(path_steering_logged EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out ${work}/steered.bvh
          --log ${work}/steered_log.json FILE ${work}/steered_log.json "\"turns\": \\[")
 cli_test(path_to_stdout EXIT 0 NEEDS demo_graph ARGS path ${work}/graph.json --path ${work}/line.json --out -
