@@ -68,7 +68,7 @@ std::map<std::string, std::filesystem::path> files_by_clip_name(
         const auto [at, fresh] = named.emplace(name_of(file), file);
         if (fresh) continue;
         std::error_code error;
-        if (std::filesystem::equivalent(file, at->second, error))
+        if (file == at->second || std::filesystem::equivalent(file, at->second, error))
             throw motion::input_error(
                 file.string(), file == at->second ? "is given twice"
                                                   : "is given twice (also as " + at->second.string() + ")");

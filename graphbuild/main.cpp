@@ -12,6 +12,7 @@
 #include <motion/process_group.hpp>
 #include <motion/settings_error.hpp>
 #include <new>
+#include <string_view>
 
 #include "commands.hpp"
 #include "job.hpp"
@@ -63,16 +64,25 @@ int main(int argc, char** argv) {
     graphbuild::add_experiment_command(app);
     graphbuild::add_view_command(app);
     try {
-        // CLI11 takes a mistyped command for a missing one ("A subcommand is required").
-        if (argc > 1 && argv[1][0] != '-') {
+        // CLI11 takes a mistyped command for a missing one ("A subcommand is required"). The
+        // command follows the options of graphbuild itself, each with its value.
+        int first = 1;
+        for (; first < argc; ++first) {
+            const std::string_view argument = argv[first];
+            if (argument == "--max-file-mb" || argument == "--max-frames")
+                ++first;  // its value
+            else if (!argument.starts_with("--max-file-mb=") && !argument.starts_with("--max-frames="))
+                break;
+        }
+        if (first < argc && argv[first][0] != '-') {
             try {
-                app.get_subcommand(argv[1]);
+                app.get_subcommand(argv[first]);
             } catch (const CLI::OptionNotFound&) {
                 std::string commands;
                 for (const auto* command : app.get_subcommands([](const CLI::App*) { return true; }))
                     commands += (commands.empty() ? "" : ", ") + command->get_name();
                 throw CLI::ExtrasError(
-                    "unknown command '" + std::string(argv[1]) + "'; the commands are " + commands,
+                    "unknown command '" + std::string(argv[first]) + "'; the commands are " + commands,
                     CLI::ExitCodes::ExtrasError);
             }
         }

@@ -43,9 +43,11 @@ inline CLI::Option* add_seed_option(CLI::App* cmd, std::uint64_t& seed, const st
                 std::uint64_t value = 0;
                 const char* end = text.data() + text.size();
                 const auto parsed = std::from_chars(text.data(), end, value);
-                return !text.empty() && parsed.ec == std::errc{} && parsed.ptr == end
-                           ? std::string()
-                           : "must be a whole number from 0 to 18446744073709551615, got " + text;
+                if (text.empty() || parsed.ec != std::errc{} || parsed.ptr != end)
+                    return "must be a whole number from 0 to 18446744073709551615, got " + text;
+                // As read here: CLI11 would read "010" as octal.
+                text = std::to_string(value);
+                return std::string();
             },
             "SEED"));
 }

@@ -538,7 +538,11 @@ PYBIND11_MODULE(motiongraph, m) {
            const std::optional<motion::graph_build_settings>& given, const py::kwargs& kwargs) {
             py::object settings = py::cast(given.value_or(motion::graph_build_settings{}));
             apply_settings(settings, kwargs, "build_graph");
-            const auto chosen_settings = settings.cast<motion::graph_build_settings>();
+            auto chosen_settings = settings.cast<motion::graph_build_settings>();
+            // As graphbuild build: a longer blend alone takes the bridges' longest blend with it.
+            if (kwargs.contains("blend_seconds") && !kwargs.contains("bridge_blend_seconds"))
+                chosen_settings.bridge_blend_seconds =
+                    std::max(chosen_settings.bridge_blend_seconds, chosen_settings.blend_seconds);
             const motion::metric chosen = metric_or_default(metric);
             py::gil_scoped_release unlocked;
             motion::graph_build_result built = motion::build_motion_graph(clips, chosen, chosen_settings);
@@ -548,7 +552,8 @@ PYBIND11_MODULE(motiongraph, m) {
         "clips"_a, "metric"_a = py::none(), "settings"_a = py::none(),
         "Builds the motion graph over clips of one skeleton; keyword arguments set GraphBuildSettings' "
         "fields "
-        "(build_graph(clips, blend_seconds=0.4)). Raises RuntimeError for a graph with no transitions.");
+        "(build_graph(clips, blend_seconds=0.4); a longer blend_seconds alone lengthens bridge_blend_seconds "
+        "with it, as graphbuild build does). Raises RuntimeError for a graph with no transitions.");
 
     py::class_<motion::synthesis_result>(m, "Walk", "A walk through a graph: the motion and what it played.")
         .def_readonly("motion", &motion::synthesis_result::motion,

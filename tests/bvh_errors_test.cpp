@@ -1,5 +1,6 @@
 // Malformed BVH text: every case gets an input_error with the exact location and message.
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -212,4 +213,21 @@ TEST_CASE("files read on several threads give their clips in order and the first
                                                std::to_string(frames) + "); expected end of file");
         }
     }
+}
+
+TEST_CASE("a file whose frames end early never makes the clip's whole storage resident", "[bvh][errors]") {
+    // One channel and 2000 end sites: the text bounds the frames by the channels (two bytes a
+    // value), while the clip stores every point of every frame: 20 000 frames declared, 2.2 GB.
+    std::string text = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 1 Xrotation\n";
+    for (int k = 0; k < 2000; ++k) text += "  End Site\n  {\n    OFFSET 0 1 0\n  }\n";
+    text += "}\nMOTION\nFrames: 20000\nFrame Time: 0.0333333\n1\n2\n3\n" + std::string(40'000, ' ');
+    const auto peak_kib = [] {
+        rusage usage{};
+        getrusage(RUSAGE_SELF, &usage);
+        return usage.ru_maxrss;
+    };
+    const long before = peak_kib();
+    CHECK_THROWS_WITH(motion::parse_bvh(text, "early.bvh"),
+                      Catch::Matchers::EndsWith("the data ends after 3 frames; Frames: says 20000"));
+    CHECK(peak_kib() - before < 256 << 10);
 }

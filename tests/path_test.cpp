@@ -329,7 +329,7 @@ TEST_CASE("branch and bound finds the walk with the least error of every walk", 
 /// that a clip edge leaves.
 int hurried_transitions(const motion::motion_graph& g, const motion::walk_log& log, int frames) {
     int hurried = 0;
-    int in_clip = std::numeric_limits<int>::max() / 2;
+    int in_clip = 0;  // as synth counts: the start is an arrival
     for (const auto& s : log.segments) {
         const auto& edge = g.edges[s.edge];
         if (edge.kind == motion::edge_kind::clip) {

@@ -70,6 +70,6 @@ TEST_CASE("prefault maps a range's pages and leaves what they hold", "[prefault]
 
 TEST_CASE("prefault leaves a range too small to pay for a system call", "[prefault]") {
     const fresh_mapping memory(64 * page);
-    motion::detail::prefault(memory.data, 8 * page);
+    motion::detail::prefault(memory.data, std::size_t{32} << 10);  // under 64 KiB
     CHECK(memory.mapped_pages(0, 64) == 0);
 }

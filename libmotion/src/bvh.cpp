@@ -326,15 +326,19 @@ class bvh_parser {
 
         std::vector<double> values(channels);
         const int points = c.points();
-        const auto values_stored = static_cast<std::size_t>(c.frames) * points;
-        c.rotations.reserve(values_stored);
-        c.translations.reserve(values_stored);
-        detail::prefault(c.rotations.data(), values_stored * sizeof(c.rotations[0]));
-        detail::prefault(c.translations.data(), values_stored * sizeof(c.translations[0]));
-        c.rotations.resize(values_stored);
-        c.translations.resize(values_stored);
+        // Eigen's vectors are left unwritten by resize: their pages are mapped as the frames are
+        // read, a stretch at a time, so that a file whose text ends early never makes them resident.
+        c.rotations.resize(static_cast<std::size_t>(c.frames) * points);
+        c.translations.resize(static_cast<std::size_t>(c.frames) * points);
+        constexpr int prefaulted_frames = 256;
         token t = tokens_.next();
         for (int frame = 0; frame < c.frames; ++frame) {
+            if (frame % prefaulted_frames == 0) {
+                const auto stretch =
+                    static_cast<std::size_t>(std::min(prefaulted_frames, c.frames - frame)) * points;
+                detail::prefault(c.rotations_at(frame).data(), stretch * sizeof(c.rotations[0]));
+                detail::prefault(c.translations_at(frame).data(), stretch * sizeof(c.translations[0]));
+            }
             if (t.text.empty())
                 fail(t, "the data ends after " + std::to_string(frame) + " frames; Frames: says " +
                             std::to_string(c.frames));

@@ -202,14 +202,23 @@ void output_files::commit() {
 namespace {
 
 /// Throws input_error naming `output` when its folder is missing, is no folder, or cannot be
-/// written in: found before the work rather than after it.
+/// written in: found before the work rather than after it. A device or FIFO is written in place
+/// (written_in_place), whatever its folder allows.
 void refuse_unwritable(const std::filesystem::path& output) {
-    const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
     std::error_code error;
+    if (const auto target = std::filesystem::status(output, error);
+        std::filesystem::exists(target) && !std::filesystem::is_regular_file(target) &&
+        !std::filesystem::is_directory(target))
+        return;
+    // "page/" names the folder "page", to be made.
+    const std::filesystem::path named = output.has_filename() ? output : output.parent_path();
+    const std::filesystem::path folder = named.has_parent_path() ? named.parent_path() : ".";
     const auto status = std::filesystem::status(folder, error);
-    if (!std::filesystem::exists(status))
+    if (status.type() == std::filesystem::file_type::not_found)
         throw input_error(output.string(),
                           "cannot be written: the folder " + folder.string() + " does not exist");
+    if (error)
+        throw input_error(output.string(), "cannot be written: " + folder.string() + ": " + error.message());
     if (!std::filesystem::is_directory(status))
         throw input_error(output.string(), "cannot be written: " + folder.string() + " is not a folder");
     if (access(folder.c_str(), W_OK | X_OK) != 0)

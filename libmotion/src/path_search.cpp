@@ -185,9 +185,9 @@ struct walk_state {
     Eigen::Vector2d last_pelvis{0, 0};  ///< where the pelvis is
     bool started = false;
     int frames = 0;
-    /// Frames played of the current clip since a transition arrived in it; at the start, as if
-    /// long in it.
-    int in_clip = std::numeric_limits<int>::max() / 2;
+    /// Frames played of the current clip since a transition arrived in it, or since the start (as
+    /// synth counts them).
+    int in_clip = 0;
     turn_step turn{};  ///< the steering turn of each frame since the last choice
     /// The travel every heading_stride frames over the last half second, oldest first once
     /// full: the way the walk goes.

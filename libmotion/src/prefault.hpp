@@ -13,12 +13,23 @@ namespace motion::detail {
 /// MADV_POPULATE_WRITE (Linux before 5.14) or refuses it.
 void prefault(const void* data, std::size_t bytes);
 
-/// `m` resized to rows x cols (Eigen's resize: reallocated only for another size), its pages
-/// mapped before a caller's first write.
+/// `m` resized to rows x cols, its pages mapped before a caller's first write where Eigen
+/// allocated anew (its resize keeps the memory for the same size; mapped pages need no call).
 template <class Matrix>
 void resize_prefaulted(Matrix& m, std::ptrdiff_t rows, std::ptrdiff_t cols) {
+    const auto* before = m.data();
     m.resize(rows, cols);
-    prefault(m.data(), static_cast<std::size_t>(m.size()) * sizeof(*m.data()));
+    if (m.data() != before) prefault(m.data(), static_cast<std::size_t>(m.size()) * sizeof(*m.data()));
+}
+
+/// `v` resized to `size`, its pages mapped before a caller's first write where it grows.
+template <class Vector>
+void resize_prefaulted(Vector& v, std::size_t size) {
+    if (size > v.capacity()) {
+        v.reserve(size);
+        prefault(v.data(), size * sizeof(v[0]));
+    }
+    v.resize(size);
 }
 
 }  // namespace motion::detail

@@ -388,9 +388,7 @@ class tile_kernel {
     void run(int i0, int i1, int j0, int j1, std::vector<float>& out) {
         const int cols = j1 - j0;
         const auto scores = static_cast<std::size_t>(i1 - i0) * cols;
-        out.reserve(scores);
-        detail::prefault(out.data(), scores * sizeof(float));
-        out.resize(scores);
+        detail::resize_prefaulted(out, scores);
         cross_products(i0, i1, j0, j1);
         // Blocks outermost: a block of B's tracks stays in the first-level cache over all rows.
         for (int b0 = j0; b0 < j1; b0 += block_width) {
@@ -722,9 +720,7 @@ class tile_kernel {
 /// The tile's scores transposed into `buffer`, as a tile of B x A.
 score_tile transposed(const score_tile& tile, std::vector<float>& buffer) {
     const int rows = tile.rows(), cols = tile.cols();
-    buffer.reserve(tile.scores.size());
-    detail::prefault(buffer.data(), tile.scores.size() * sizeof(float));
-    buffer.resize(tile.scores.size());
+    detail::resize_prefaulted(buffer, tile.scores.size());
     // In squares of 16 x 16, so that both sides' lines stay in the cache (row by row, each
     // column written was a cache line per value).
     constexpr int square = 16;

@@ -253,6 +253,9 @@ synthesis_result synthesize(const motion_graph& g, const std::vector<clip>& clip
     std::mt19937_64 random(settings.seed);
     int node = static_cast<int>(random() % g.nodes.size());
     if (settings.start_clip) {
+        if (static_cast<std::size_t>(*settings.start_clip) >= g.clips.size())
+            throw settings_error("start_clip", "must be the index of one of the graph's " +
+                                                   std::to_string(g.clips.size()) + " clips");
         const auto first = std::find_if(g.nodes.begin(), g.nodes.end(), [&](const graph_node& n) {
             return n.clip == *settings.start_clip && n.frame >= settings.start_frame;
         });

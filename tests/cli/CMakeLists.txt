@@ -49,7 +49,7 @@ cli_test(info_missing_file EXIT 1 ARGS info ${work}/missing.bvh
          STDERR "graphbuild: error: ${work}/missing.bvh: cannot open file")
 cli_test(info_help EXIT 0 ARGS info --help STDOUT "--json")
 cli_test(no_subcommand EXIT 2 ARGS STDERR "graphbuild: error: A subcommand is required\n(graphbuild --help, or graphbuild COMMAND --help)")
-cli_test(mistyped_subcommand EXIT 2 ARGS biuld clips STDERR_MATCHES "^graphbuild: error: unknown command 'biuld'\; the commands are info, fk, .*, build, .*view\n")
+cli_test(mistyped_subcommand EXIT 2 ARGS --max-frames 5000 biuld clips STDERR_MATCHES "^graphbuild: error: unknown command 'biuld'\; the commands are info, fk, .*, build, .*view\n")
 cli_test(fk_json EXIT 0 ARGS fk ${bandai} --start 10 --end 16 --stride 3
          STDOUT "^\\{\"joints\":\\[\"joint_Root\",\"Hips\",.*\"Toes_R_EndSite\"\\],\"parents\":\\[-1,0,1,.*\"frame_indices\":\\[10,13\\],\"frames\":\\[\\[\\[")
 cli_test(fk_out EXIT 0 ARGS fk ${bandai} --end 2 --out ${work}/fk.json FILE ${work}/fk.json "\"frame_indices\":\\[0,1\\]")

@@ -219,6 +219,7 @@ def test_a_graph_built_in_python_is_graphbuild_builds(tmp_path):
         mg.build_graph(clips, blend_seconds="long")
     with pytest.raises(TypeError, match=r"^build_graph\(\): cap_per_pair must be a number or None, not str$"):
         mg.build_graph(clips, cap_per_pair="3")
+    assert mg.build_graph(clips, blend_seconds=0.9).settings.bridge_blend_seconds == 0.9
     settings = mg.GraphBuildSettings()
     settings.blend_seconds = 0.4
     assert repr(settings).startswith("<GraphBuildSettings rule='relative', relative_threshold=1.0, ")
